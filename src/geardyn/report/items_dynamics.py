@@ -149,7 +149,7 @@ def item_impacts(ctx: Context) -> Item:
         explanation="At this speed and load the dynamic mesh force never approaches zero, so the teeth do "
         "not separate and there is nothing to impact; the spec does not say what its impacts are. With "
         "contact that can open, separation and impacts appear near the resonances (the stage-2 "
-        "resonance near 6300 rpm: about 25 % of the steps out of contact).",
+        "resonance near 6300 rpm: about 25 % of the steps out of contact, docs/figures/contact_resonance_stage2.csv).",
         tables=[(["mesh", "min force (N)", "out of contact (% of steps)", "impacts"], rows)],
         command="geardyn run examples/dds_two_stage.toml --set housing.grounded=true --contact separation",
     )
