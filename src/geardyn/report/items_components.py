@@ -34,7 +34,10 @@ def item_bearings(ctx: Context) -> Item:
         spec="k_b(t) = k_bs + k_a sin(2π f_b t + β_b), from the load distribution over the balls",
         ours=f"6205 ball bearings (Hertz, CN clearance): k_bs {min(k):.0f}-{max(k):.0f} MN/m, k_a/k_bs "
         f"{min(float(r[6]) for r in rows):.1f}-{max(float(r[3]) for r in rows):.1f} %, f_b the outer-race ball-pass frequency",
-        verdict=REPRODUCED,
+        # the spec's form: a positive mean and a fluctuation at f_b at both loads
+        verdict=REPRODUCED
+        if all(float(r[3]) > 0 and float(r[6]) > 0 and float(r[7]) > 0 for r in rows)
+        else DIFFERS,
         explanation="The spec gives the form, not the values: geardyn derives all four from Hertzian ball "
         "contacts and the load distribution at the static load (iterated with the statics) over one ball "
         "passage; the radial clearance drives the fluctuation (0.2 % without it).",

@@ -17,9 +17,19 @@ SPEC_LINES_960_HZ = {"f_m1": 576.0, "f_m2": 186.0, "2 f_m1": 1152.0, "7 f_m2": 1
 
 def _line(sig: np.ndarray, fs: float, f: float) -> float:
     """Amplitude of the spectrum's largest bin within 1.5 bins of ``f``."""
+    return _line_and_floor(sig, fs, f)[0]
+
+
+def _line_and_floor(sig: np.ndarray, fs: float, f: float) -> tuple[float, float]:
+    """The line's amplitude (largest bin within 1.5 bins of ``f``) and the spectrum's median amplitude."""
     spec = amplitude_spectrum(sig, fs)
     near = np.abs(spec.frequency_hz - f) <= 1.5 * spec.resolution_hz
-    return float(spec.amplitude[near].max()) if np.any(near) else 0.0
+    level = float(spec.amplitude[near].max()) if np.any(near) else 0.0
+    return level, float(np.median(spec.amplitude))
+
+
+#: A line "stands out" when it is this far above the median of its spectrum [dB].
+LINE_PROMINENCE_DB = 20.0
 
 
 def item_dynamic_loads(ctx: Context) -> Item:
@@ -164,31 +174,52 @@ def item_measured_lines(ctx: Context) -> Item:
     targets = {"f_m1": f1, "f_m2": f2, "2 f_m1": 2 * f1, "7 f_m2": 7 * f2}
     chans = simulated_channels(ds)
     rows = []
+    prominence = {}
     for label, f in targets.items():
-        levels = [_line(x, fs, f) for x in chans.values()]
-        best = max(range(len(levels)), key=levels.__getitem__)
+        levels = [_line_and_floor(x, fs, f) for x in chans.values()]
+        best = max(range(len(levels)), key=lambda i: levels[i][0])
+        level, floor = levels[best]
+        prominence[label] = 20.0 * np.log10(level / floor) if level > 0 and floor > 0 else -np.inf
         rows.append(
             [
                 label,
                 f"{SPEC_LINES_960_HZ[label]:g}",
                 f"{f:.1f}",
-                f"{levels[best]:.3g}",
+                f"{level:.3g}",
+                f"{prominence[label]:.0f}",
                 list(chans)[best],
             ]
         )
-    found = all(float(r[3]) > 0 for r in rows)
+    # the verdict: both mesh frequencies stand out where the tooth counts put them
+    found = all(prominence[k] >= LINE_PROMINENCE_DB for k in ("f_m1", "f_m2"))
     return Item(
         id="sec-6-lines",
         title="Housing accelerations at 960 rpm, 10 N·m, beside the spec's measured lines (§6)",
         spec="f_m1 = 576 Hz, f_m2 = 186 Hz and harmonics, f_b, peaks at 1152 Hz (2 f_m1, near mode 5) and 1299 Hz (7 f_m2, near mode 6)",
-        ours="; ".join(f"{r[0]} {r[2]} Hz: {r[3]} m/s² ({r[4]})" for r in rows),
+        ours="; ".join(
+            f"{r[0]} {r[2]} Hz: {r[3]} m/s², {r[4]} dB above the median ({r[5]})" for r in rows
+        ),
         verdict=REPRODUCED if found else DIFFERS,
-        explanation="The mesh frequencies stand out as clear lines (20 dB or more above the spectrum's "
-        "median) where the tooth counts put them (576 and 185.6 Hz); their levels depend "
+        explanation=(
+            "The mesh frequencies stand out as clear lines (20 dB or more above the spectrum's median) "
+            if found
+            else "The mesh frequencies do not both stand out 20 dB above the spectrum's median "
+        )
+        + f"where the tooth counts put them ({f1:.0f} and {f2:.1f} Hz); their levels depend "
         "on the housing and mounts, which the spec does not describe, and the spec's amplification at "
         "1152 and 1299 Hz comes from its 5th and 6th modes (1603, 1760 Hz), which lie elsewhere in our model.",
         tables=[
-            (["line", "spec (Hz)", "geardyn (Hz)", "largest sensor level (m/s²)", "sensor"], rows)
+            (
+                [
+                    "line",
+                    "spec (Hz)",
+                    "geardyn (Hz)",
+                    "largest sensor level (m/s²)",
+                    "above median (dB)",
+                    "sensor",
+                ],
+                rows,
+            )
         ],
         command="geardyn run examples/dds_two_stage.toml --speed 960 --torque 10",
     )

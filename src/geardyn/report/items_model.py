@@ -134,9 +134,13 @@ def item_mesh_stiffness(ctx: Context) -> Item:
         title="Time-varying mesh stiffness (§3.3.2)",
         spec="k_m(t) by the potential energy method: periodic, stepping as teeth enter and leave the mesh",
         ours=f"PEM tables of both stages: contact ratio {rows[0][1]} / {rows[1][1]}, mean {rows[0][2]} / {rows[1][2]} N/m",
-        verdict=REPRODUCED,
+        # periodic tables that step: one or two pairs in contact (1 < contact ratio < 2), max/min > 1.2
+        verdict=REPRODUCED
+        if all(1 < float(r[1]) < 2 and float(r[4]) > 1.2 * float(r[3]) for r in rows)
+        else DIFFERS,
         explanation="Single-double contact alternation with the contact ratio from the geometry; the PEM "
-        "mean is 0.76-0.79 of ISO 6336-1's c_γα·b (the spec gives no values).",
+        f"mean is {min(float(r[5]) for r in rows):.2f}-{max(float(r[5]) for r in rows):.2f} of ISO 6336-1's "
+        "c_γα·b (the spec gives no values).",
         tables=[(["mesh", "contact ratio", "mean (N/m)", "min", "max", "mean / ISO c_γα·b"], rows)],
         figures=[path],
         command="geardyn mesh-stiffness examples/dds_two_stage.toml",

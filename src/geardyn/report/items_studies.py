@@ -64,12 +64,37 @@ def item_rigid_flexible(ctx: Context) -> Item:
         ours=f"first mode {flex['first_frequencies_hz'][0]:.0f} against {rig['first_frequencies_hz'][0]:.0f} Hz; dynamic amplitude "
         f"{flex['stage1']['amplitude_n']:.0f} / {flex['stage2']['amplitude_n']:.0f} N against {rig['stage1']['amplitude_n']:.0f} / {rig['stage2']['amplitude_n']:.0f} N",
         verdict=REPRODUCED if lower and smaller else DIFFERS,
-        explanation="Lower frequencies and smaller dynamic amplitudes with flexible shafts, as in the spec; "
-        "the beating and the number of spectral lines fall for stage 2 but not for stage 1 (whose "
-        "lines are high mesh harmonics on shaft-bending modes, which the flexible shaft brings into range).",
+        explanation=_rigid_flexible_why(rig, flex, lower and smaller),
         tables=[(["500 rpm, 100 N·m", "rigid (E = 2.1e12)", "flexible (E = 2.1e11)"], rows)],
         command="geardyn study rigid-flexible examples/dds_two_stage.toml --set housing.grounded=true --out DIR",
     )
+
+
+def _rigid_flexible_why(rig: dict, flex: dict, as_spec: bool) -> str:
+    """What the flexible shaft changes, read from the study's numbers (not written in advance)."""
+    head = (
+        "Lower frequencies and smaller dynamic amplitudes with flexible shafts, as in the spec"
+        if as_spec
+        else "The flexible shaft does not both lower the first frequency and the dynamic amplitudes"
+    )
+    parts = []
+    for key, what in (
+        ("beating_index", "beating index"),
+        ("spectral_peaks_within_40db", "number of spectral lines"),
+    ):
+        fall = [m for m in ("stage1", "stage2") if flex[m][key] < rig[m][key]]
+        rise = [m for m in ("stage1", "stage2") if flex[m][key] >= rig[m][key]]
+        text = f"the {what} falls for {' and '.join(fall) or 'neither stage'}"
+        if rise:
+            text += f" but not for {' and '.join(rise)}"
+        parts.append(text)
+    return f"{head}; {'; '.join(parts)} (the spec: the beating is attenuated and the spectrum simplified)."
+
+
+def _first_fm2_resonance(resonances: list[dict]) -> dict | None:
+    """The lowest-speed resonance of the 1 x f_m2 line (the spec's 668 rpm one)."""
+    hits = [r for r in resonances if r["harmonic"] == 1 and r["harmonic_of"] == "stage2"]
+    return min(hits, key=lambda r: r["speed_rpm"]) if hits else None
 
 
 def item_shaft_stiffness_modes(ctx: Context) -> Item:
@@ -158,12 +183,23 @@ def item_resonances(ctx: Context) -> Item:
         spec="k: 668, 1671, 2244 rpm; 4k: additional resonances at 5252, 6302, 6350 rpm; stiffer shafts give more resonance regions",
         ours=f"k: {', '.join(map(str, speeds['1k']))} rpm; 4k: {', '.join(map(str, speeds['4k']))} rpm",
         verdict=DIFFERS,
-        explanation="The spec's 668 rpm is f_m2 on its 128 Hz first mode; ours is the same resonance at "
-        "574 rpm (f_m2 on our 111 Hz mode; the sweep's grid puts the peak near it). Its 1671 and 2244 rpm "
+        explanation="The spec's 668 rpm is f_m2 on its 128 Hz first mode; "
+        + _fm2_sentence(_first_fm2_resonance(s["resonances"].get("1k", [])))
+        + " Its 1671 and 2244 rpm "
         "fit 5 f_m2 and 4 f_m2 on its 1603 and 1760 Hz modes; our shaft-bending modes lie 2-3x lower, so "
         "our resonances fall at other speeds, each attributed to a mesh harmonic and a mode (table).",
         tables=[(["factor", "mesh", "speed (rpm)", "harmonic", "mode", "dynamic load (N)"], rows)],
         command="geardyn study shaft-stiffness examples/dds_two_stage.toml --set housing.grounded=true --out DIR",
+    )
+
+
+def _fm2_sentence(r: dict | None) -> str:
+    if r is None:
+        return "our sweep shows no 1 x f_m2 resonance in its range."
+    return (
+        f"our lowest 1 x f_m2 resonance is at {r['speed_rpm']:.0f} rpm, on our "
+        f"{r['natural_frequency_hz']:.0f} Hz {r['mode_type']} mode ({r['mode_component']}; the sweep's "
+        "grid puts the peak near it)."
     )
 
 
@@ -176,15 +212,17 @@ def item_bearing_variation(ctx: Context) -> Item:
         for m in g
     ]
     fb = b1["journal_fb_line_m"]
+    worst = max(abs(g[m][q]["change_pct"]) for m in g for q in ("rms_n", "amplitude_n"))
+    negligible = worst < 1.0  # "negligible on the gear dynamic load": below 1 %
     return Item(
         id="sec-4.5",
         title="Time-varying bearing stiffness (§4.5)",
         spec="negligible on the gear dynamic load; a component at f_b in the bearing's own response, and sidebands near the 17th harmonic of f_m2",
         ours=f"gear load RMS changes {rows[0][1]} % / {rows[1][1]} %; the B1 journal's line at f_b {fb['varying'] * 1e9:.3g} nm "
         f"with, {fb['constant'] * 1e9:.2g} nm without; sidebands around {s['center']} ({s['center_hz']:.0f} Hz)",
-        verdict=REPRODUCED,
+        verdict=REPRODUCED if negligible and fb["varying"] > 10 * fb["constant"] else DIFFERS,
         explanation="The bearing's stiffness variation modulates the bearing path only: the gear loads "
-        "change by a few 1e-4 %, the journal motion gains a line at f_b and the mesh harmonics gain f_b "
+        f"change by at most {worst:.1g} %, the journal motion gains a line at f_b and the mesh harmonics gain f_b "
         "sidebands (small at these loads, where k_a/k_bs is 0.2-3 %).",
         tables=[(["mesh", "RMS change (%)", "amplitude change (%)"], rows)],
         command="geardyn study bearing-variation examples/dds_two_stage.toml --set housing.grounded=true --out DIR",
