@@ -32,6 +32,34 @@ def _line_and_floor(sig: np.ndarray, fs: float, f: float) -> tuple[float, float]
 LINE_PROMINENCE_DB = 20.0
 
 
+def _bearing_spectra_figure(ds, model, fs: float, speed_rpm: float, path):
+    """Amplitude spectra of each bearing's radial load (its mean removed), peaks labelled."""
+    names = [str(b) for b in ds["bearing"].values]
+    ncols = 2
+    nrows = (len(names) + ncols - 1) // ncols
+    fig, axes = figure(9.0, 1.9 * nrows, nrows, ncols)
+    sources = model_sources(model, speed_rpm=speed_rpm)
+    for ax, name in zip(axes.ravel(), names, strict=False):
+        x = ds["bearing_radial_load_n"].sel(bearing=name).values
+        spec = amplitude_spectrum(x - x.mean(), fs)
+        keep = spec.frequency_hz <= 2500
+        ax.plot(spec.frequency_hz[keep], spec.amplitude[keep], lw=0.7)
+        for p in label_peaks(spec, sources, n_peaks=3):
+            if p["frequency_hz"] <= 2500:
+                ax.annotate(
+                    p["label"], (p["frequency_hz"], p["amplitude"]), fontsize=6, rotation=25
+                )
+        ax.set_title(f"bearing {name}: radial load", fontsize=8)
+        ax.set_ylim(0, 1.3 * max(float(spec.amplitude[keep].max()), 1e-12))
+        ax.set_ylabel("amplitude (N)", fontsize=8)
+        ax.grid(alpha=0.3)
+    for ax in axes.ravel()[len(names) :]:
+        ax.set_visible(False)
+    for ax in axes[-1]:
+        ax.set_xlabel("frequency (Hz)", fontsize=8)
+    return save(fig, path)
+
+
 def item_dynamic_loads(ctx: Context) -> Item:
     duration = 1.0 if ctx.quick else 3.0  # 3 s puts 96.67 Hz on a frequency bin
     ds = ctx.run("spec", 500.0, 100.0, duration)
@@ -70,6 +98,15 @@ def item_dynamic_loads(ctx: Context) -> Item:
         "them, the input shaft's at least 457 N; our mean loads equal the static reactions. The mesh-force "
         "maxima depend on the mesh damping and transmission error, which the spec does not give.",
         tables=[(["quantity", "spec (N)", "geardyn (N)", "note"], rows)],
+        figures=[
+            _bearing_spectra_figure(
+                ds,
+                m,
+                float(ds.attrs["output_rate_hz"]),
+                500.0,
+                ctx.figure_path("bearing_load_spectra_500rpm"),
+            )
+        ],
         command="geardyn run examples/dds_two_stage.toml --set housing.grounded=true --duration 3",
     )
 

@@ -13,6 +13,7 @@ from ..elements import mesh_stiffness as ms
 from .context import Context
 from .figures import figure, save, spec_marker
 from .item import DIFFERS, REPRODUCED, Item
+from .mode_shapes import mode_shape_figure
 
 SPEC_TABLE_3_3 = [
     128,
@@ -282,6 +283,7 @@ def item_table_3_3(ctx: Context) -> Item:
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=8)
     path = save(fig, ctx.figure_path("table_3_3"))
+    shapes = mode_shape_figure(ctx.spec, t, ctx.figure_path("table_3_3_mode_shapes"))
     first = t.modes[0]
     return Item(
         id="table-3.3",
@@ -307,7 +309,7 @@ def item_table_3_3(ctx: Context) -> Item:
                 rows,
             )
         ],
-        figures=[path],
+        figures=[path, shapes],
         command="geardyn modal examples/dds_two_stage.toml --set housing.grounded=true [--dof-model clamped|full]",
     )
 

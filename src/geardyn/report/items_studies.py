@@ -8,6 +8,7 @@ import numpy as np
 from ..analysis.signals import resonance_speeds
 from ..analysis.sweep import SweepDefinition, run_sweep
 from ..analysis.sweep.recipes import RECIPES
+from ..plots.studies import study_figures
 from .context import Context
 from .figures import figure, save, spec_marker
 from .item import DIFFERS, REPRODUCED, Item
@@ -26,13 +27,27 @@ SPEC_TABLE_4_1 = {
 }
 
 
-def study(ctx: Context, name: str):
+def _study_result(ctx: Context, name: str):
     key = ("study", name)
     store = ctx.__dict__.setdefault("_results", {})
     if key not in store:
         ctx.step(f"study {name}")
         store[key] = RECIPES[name](ctx.spec, quick=ctx.quick)
-    return store[key].summary
+    return store[key]
+
+
+def study(ctx: Context, name: str):
+    return _study_result(ctx, name).summary
+
+
+def study_figs(ctx: Context, name: str, *contains: str) -> list:
+    """The study's own figures (:func:`geardyn.plots.studies.study_figures`, drawn once per report),
+    those whose file name contains one of ``contains`` (all if none given)."""
+    store = ctx.__dict__.setdefault("_results", {})
+    key = ("study-figures", name)
+    if key not in store:
+        store[key] = study_figures(_study_result(ctx, name), ctx.figures)
+    return [p for p in store[key] if not contains or any(c in p.name for c in contains)]
 
 
 def item_rigid_flexible(ctx: Context) -> Item:
@@ -66,6 +81,7 @@ def item_rigid_flexible(ctx: Context) -> Item:
         verdict=REPRODUCED if lower and smaller else DIFFERS,
         explanation=_rigid_flexible_why(rig, flex, lower and smaller),
         tables=[(["500 rpm, 100 N·m", "rigid (E = 2.1e12)", "flexible (E = 2.1e11)"], rows)],
+        figures=study_figs(ctx, "rigid-flexible"),
         command="geardyn study rigid-flexible examples/dds_two_stage.toml --set housing.grounded=true --out DIR",
     )
 
@@ -156,6 +172,7 @@ def item_shaft_stiffness_statics(ctx: Context) -> Item:
         "with two bearings per shaft the loads follow from statics alone (moment balance), whatever the "
         "shaft's stiffness; only a statically indeterminate shaft (three or more bearings) would shift its loads.",
         tables=[(["max deflection (µm), 100 N·m", *facs], rows)],
+        figures=study_figs(ctx, "shaft-stiffness", "modes-static", "bearing-loads"),
     )
 
 
@@ -189,6 +206,7 @@ def item_resonances(ctx: Context) -> Item:
         "fit 5 f_m2 and 4 f_m2 on its 1603 and 1760 Hz modes; our shaft-bending modes lie 2-3x lower, so "
         "our resonances fall at other speeds, each attributed to a mesh harmonic and a mode (table).",
         tables=[(["factor", "mesh", "speed (rpm)", "harmonic", "mode", "dynamic load (N)"], rows)],
+        figures=study_figs(ctx, "shaft-stiffness", "resonance-curves"),
         command="geardyn study shaft-stiffness examples/dds_two_stage.toml --set housing.grounded=true --out DIR",
     )
 
@@ -225,6 +243,7 @@ def item_bearing_variation(ctx: Context) -> Item:
         f"change by at most {worst:.1g} %, the journal motion gains a line at f_b and the mesh harmonics gain f_b "
         "sidebands (small at these loads, where k_a/k_bs is 0.2-3 %).",
         tables=[(["mesh", "RMS change (%)", "amplitude change (%)"], rows)],
+        figures=study_figs(ctx, "bearing-variation"),
         command="geardyn study bearing-variation examples/dds_two_stage.toml --set housing.grounded=true --out DIR",
     )
 
@@ -265,6 +284,7 @@ def item_stage_phase(ctx: Context) -> Item:
         "spec's lie about 2 × 20° away, as if its sense of rotation or of β differed (it gives neither), "
         "and its deflections are the stiff-shaft values of §3.5.1.",
         tables=[(["", "spec", "geardyn (100 N·m)"], rows)],
+        figures=study_figs(ctx, "stage-phase"),
         command="geardyn study stage-phase examples/dds_two_stage.toml --set housing.grounded=true --out DIR",
     )
 
@@ -289,6 +309,7 @@ def item_gear_position(ctx: Context) -> Item:
         explanation="A simply supported beam under a point load deflects most with the load at mid-span; "
         f"node 16 carries gear1 and is skipped. Bearings at nodes {s['bearing_nodes']}.",
         tables=[(["pinion2 at node", "max deflection (µm), 100 N·m", "first modes"], rows)],
+        figures=study_figs(ctx, "gear-position"),
         command="geardyn study gear-position examples/dds_two_stage.toml --set housing.grounded=true --out DIR",
     )
 
