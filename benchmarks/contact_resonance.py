@@ -1,7 +1,8 @@
 """Resonance curve of the stage-2 dynamic load of the DDS preset around its main stage-2 resonance,
 for linear and one-sided ("separation") tooth contact, each as a continued up- and down-sweep
 (geardyn.analysis.continuation.sweep_continued): the table (CSV) and the figure (PNG) of
-docs/figures/.
+docs/figures/. The model is the spec's: the preset with its housing held (95 DOF; the figures of
+docs/figures/ were made on it), as ``geardyn reproduce`` uses it.
 
     python benchmarks/contact_resonance.py [--lo 5400 --hi 6700 --n 40 --duration 0.25 --torque 100]
 """
@@ -25,11 +26,12 @@ CASES = [(law, d) for law in ("linear", "separation") for d in ("up", "down")]
 
 
 def run(lo: float, hi: float, n: int, duration: float, torque: float) -> dict:
-    model = load_model(PRESET)
+    model = load_model(PRESET).with_changes({"housing.grounded": True})
     speeds = np.linspace(lo, hi, n)
     out = {}
     for law, direction in CASES:
         changes = {f"meshes.{m.name}.contact": law for m in model.meshes}
+        changes["housing.grounded"] = True
         start = time.perf_counter()
         out[law, direction] = sweep_continued(
             model.with_changes(changes),

@@ -34,7 +34,9 @@ def test_linear_law_unchanged_bit_for_bit(spec_model):
     """The run stored by geardyn e4de0e8, before contact laws existed (DDS at 6300 rpm and 100 N m,
     from the static solution, 4000 steps of 5 us, recorded and streamed), is reproduced bit for bit.
     The block mat-vecs are compiled with re-association, whose vector width follows the CPU: on
-    another CPU than the one that stored it the comparison is to 1e-12 relative."""
+    another CPU than the one that stored it the comparison is to 1e-10 of each recorded channel's
+    largest magnitude (round-off of a different summation order, grown over 4000 steps near a
+    resonance: about 1e-13 of the channel's scale seen between two x86-64 CPUs)."""
     golden = np.load(GOLDEN)
     # the preset of e4de0e8 had no housing: the same model is today's preset with its housing held
     model = spec_model.with_operating(speed_rpm=RESONANCE_RPM, torque_nm=100)
@@ -57,7 +59,9 @@ def test_linear_law_unchanged_bit_for_bit(spec_model):
         if same_cpu:
             np.testing.assert_array_equal(value, golden[name], err_msg=name)
         else:
-            np.testing.assert_allclose(value, golden[name], rtol=1e-12, atol=0, err_msg=name)
+            ref = np.asarray(golden[name])
+            scale = np.abs(ref).max(axis=0) if ref.ndim == 2 else np.abs(ref).max()
+            assert np.all(np.abs(value - ref) <= 1e-10 * scale), name
 
 
 def test_linear_codes_in_the_contact_kernel_are_bit_identical(spec_model):
