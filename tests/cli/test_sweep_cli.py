@@ -79,6 +79,21 @@ def test_value_lists():
     )
 
 
+def test_sweep_contact_flag_makes_the_teeth_separate(tmp_path, capsys):
+    """At the DDS's main stage-2 resonance (6300 rpm, 100 N m, the spec's model) the linear mesh pulls
+    (its force goes below zero); ``--contact separation`` makes it one-sided: never below zero."""
+    preset = str(ROOT / "examples" / "dds_two_stage.toml")
+    common = ["--set", "housing.grounded=true", "--speeds", "6300", "--duration", "0.05"]
+    low = {}
+    for law in ("linear", "separation"):
+        out = str(tmp_path / f"{law}.zarr")
+        assert main(["sweep", preset, *common, "--contact", law, "--out", out]) == 0
+        low[law] = float(xr.open_zarr(out)["mesh_force_n_min"].sel(mesh="stage2").min())
+    capsys.readouterr()
+    assert low["linear"] < -1000.0
+    assert low["separation"] >= 0.0
+
+
 def test_bad_flags_exit_2(tmp_path, capsys):
     model = str(write_small_two_stage(tmp_path))
     for argv in (
@@ -88,6 +103,8 @@ def test_bad_flags_exit_2(tmp_path, capsys):
         ["--speeds", "500", "--out", str(tmp_path / "x.nc")],
         ["--speeds", "500,500"],
         ["--speeds", "500", "--workers", "0"],
+        ["--speeds", "500", "--contact", "bogus"],
+        ["--speeds", "500", "--contact", "nosuch=separation"],
     ):
         assert main(["sweep", model, *argv]) == 2, argv
         err = capsys.readouterr().err

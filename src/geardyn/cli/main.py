@@ -18,6 +18,7 @@ from . import report_commands as rpc
 from . import run_commands as rc
 from . import study_commands as stc
 from . import sweep_commands as sc
+from .contact_options import add_contact_argument
 
 COMMANDS = {
     "info": mc.cmd_info,
@@ -125,7 +126,7 @@ def _add_run(sub) -> None:
         "--plot-log", action="store_true", help="logarithmic amplitude axis for the spectra"
     )
     sp.add_argument("--peaks", type=int, default=6, help="spectral peaks per signal (default 6)")
-    rc.add_contact_argument(sp)
+    add_contact_argument(sp)
 
 
 def _add_bench(sub) -> None:
@@ -146,7 +147,7 @@ def _add_bench(sub) -> None:
         "--reference-steps", type=int, default=3_000, help="steps of the reference (default 3000)"
     )
     sp.add_argument("--dof-model", choices=["thesis", "full", "clamped"])
-    rc.add_contact_argument(sp)
+    add_contact_argument(sp)
     sp.add_argument(
         "--speed",
         type=float,

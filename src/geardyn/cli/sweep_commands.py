@@ -16,6 +16,7 @@ from ..config.paths import parse_assignment, parse_value
 from ..errors import ModelError
 from ..results.io import FIGURE_FORMATS, check_output_path
 from ..results.sweep_summary import campbell_dict, sweep_dict
+from .contact_options import add_contact_argument, with_contact_flags
 from .output import Progress, emit, load, table
 
 _RANGE = re.compile(r"^\s*([^:,]+):([^:,]+):([^:,]+)\s*$")
@@ -56,6 +57,7 @@ def add_parsers(sub, common) -> None:
     sp.add_argument(
         "--direction", choices=["up", "down"], help="continue each speed from the previous one"
     )
+    add_contact_argument(sp)
     sp.add_argument("--out", help="Zarr store (FILE.zarr): written case by case; rerun to resume")
     sp.add_argument(
         "--keep-series",
@@ -184,7 +186,7 @@ def cmd_sweep(args) -> None:
         check_output_path(args.out, "--out", {".zarr": "Zarr"})
     if args.plot:
         check_output_path(args.plot, "--plot", FIGURE_FORMATS)
-    model = load(args)
+    model = with_contact_flags(load(args), args.contact)
     definition = _definition(args, model)
     store = executor = None
     if args.out:
