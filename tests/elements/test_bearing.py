@@ -478,3 +478,18 @@ def test_unknown_catalogue_name_lists_known_names():
     message = str(info.value)
     assert "'6305'" in message and "6205" in message and "ER-16K" in message
     assert isinstance(info.value, ValueError)
+
+
+def test_newton_that_does_not_converge_raises_convergence_error(b6205_cn, monkeypatch):
+    """A bearing solve that runs out of iterations is a ConvergenceError (the CLI's exit 3), not a
+    bare RuntimeError that would end in a traceback; with the normal iteration count it converges."""
+    from geardyn.elements.bearing import load_distribution as ld
+    from geardyn.errors import ConvergenceError
+
+    load = [500.0, 120.0]
+    u = eb.displacement_for_load(b6205_cn, load)
+    np.testing.assert_allclose(eb.bearing_force(b6205_cn, u, 0.0)[0], load, rtol=1e-9)
+    monkeypatch.setattr(ld, "_NEWTON_MAX_ITER", 1)
+    monkeypatch.setattr(ld, "_BATCH_MAX_ITER", 1)
+    with pytest.raises(ConvergenceError, match="did not converge"):
+        eb.displacement_for_load(b6205_cn, load)

@@ -10,6 +10,7 @@ import math
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ...errors import ConvergenceError
 from ._newton import _newton_batch
 from .contact import BallBearingGeometry, load_deflection_constant
 
@@ -259,7 +260,7 @@ def _solve_one(
                 break
             t *= 0.5
         u = trial
-    raise RuntimeError(
+    raise ConvergenceError(
         f"displacement_for_load: Newton did not converge for load {load.tolist()} N at cage angle "
         f"{cage_angle_rad!r} rad (residual {rnorm:.3g} N after {_NEWTON_MAX_ITER} iterations)"
     )
@@ -380,8 +381,8 @@ def displacement_for_load(
 
     Raises
     ------
-    RuntimeError
-        If Newton does not converge (not observed for valid geometries).
+    geardyn.errors.ConvergenceError
+        If Newton does not converge (not observed for valid geometries); the CLI exits with code 3.
     """
     load = _check_load(load_yz)
     kn = load_deflection_constant(geom)
