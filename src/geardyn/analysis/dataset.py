@@ -254,6 +254,17 @@ def build_dataset(
     return ds
 
 
+#: what each ``settle_rule`` means (:mod:`.time_grid`, :mod:`.settle`)
+SETTLE_RULES = {
+    "decay": "fixed: the slowest elastic mode of the mean system decays to 1e-3 (ln(1000)/min(zeta w))",
+    "given": "fixed: the settle_s asked for",
+    "periodic": "settle monitor: successive windows of the mesh deflections agree to 1e-3",
+    "decay-estimate": "settle monitor: the transient's bound (start error and residual, decaying at "
+    "min(zeta w)) fell below 1e-3",
+    "decay-bound": "settle monitor: not steady before the fixed rule ln(1000)/min(zeta w), which ended it",
+}
+
+
 def build_dataset_attributes(
     model, system, grid: TimeGrid, plan: RecordingPlan, scheme, wall: float
 ) -> dict:
@@ -274,7 +285,8 @@ def build_dataset_attributes(
         "dt_s": grid.dt_s,
         "steps": grid.n_settle_steps + grid.n_steps,
         "settle_s": grid.settle_s,
-        "settle_rule": "slowest elastic mode of the mean system decays to 1e-3 (ln(1000)/min(zeta w))",
+        "settle_rule": grid.settle_rule,
+        "settle_rule_description": SETTLE_RULES.get(grid.settle_rule, grid.settle_rule),
         "filter_margin_s": plan.margin * grid.dt_s,
         "output_rate_hz": 1.0 / (grid.dt_s * grid.record_every),
         "simulation_rate_hz": 1.0 / grid.dt_s,

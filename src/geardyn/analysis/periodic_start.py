@@ -91,12 +91,27 @@ class PeriodicSolution:
         v = 2.0 * np.real(ph @ self.V)
         return x, v
 
-    def projected(self, P: np.ndarray, t: np.ndarray) -> np.ndarray:
-        """:math:`P^T x(t)` at the times *t*, shape ``t.shape + (P.shape[1],)`` (e.g. ``P = G`` for the
-        terms' deflections :math:`g_j^T x`)."""
-        t = np.asarray(t, float)
-        ph = np.exp(1j * t[..., None] * self.omega)
-        return self.x_mean @ P + 2.0 * np.real(ph @ (self.X @ P))
+    def projected(self, P: np.ndarray, t: np.ndarray, rtol: float = 1e-9) -> np.ndarray:
+        """:math:`P^T x(t)` at the times *t* (1-D), shape ``(t.size, P.shape[1])`` (e.g. ``P = G`` for
+        the terms' deflections :math:`g_j^T x`); the harmonics below ``rtol`` of the largest in
+        :math:`P^T X_h` are left out. Equally spaced times use a phase recurrence."""
+        t = np.asarray(t, float).ravel()
+        XP = self.X @ P
+        size = np.abs(XP).max(axis=1) if XP.size else np.zeros(0)
+        keep = size > rtol * size.max() if size.size else size.astype(bool)
+        XP, om = XP[keep], self.omega[keep]
+        out = np.tile(self.x_mean @ P, (t.size, 1))
+        if om.size == 0 or t.size == 0:
+            return out
+        step = np.diff(t)
+        if t.size > 64 and np.allclose(step, step[0], rtol=0, atol=1e-12 * max(abs(t[-1]), 1.0)):
+            b = 32  # e^{i w (t0 + (32 m + k) dt)} = e^{i w t0} e^{i w 32 m dt} e^{i w k dt}
+            k = np.exp(1j * np.outer(np.arange(b) * step[0], om))
+            m = np.exp(1j * np.outer(t[0] + np.arange(0, t.size, b) * step[0], om))
+            ph = (m[:, None, :] * k[None, :, :]).reshape(-1, om.size)[: t.size]
+        else:
+            ph = np.exp(1j * np.outer(t, om))
+        return out + 2.0 * np.real(ph @ XP)
 
 
 def _newmark_s(omega: np.ndarray, dt: float, scheme: Newmark) -> tuple[np.ndarray, np.ndarray]:

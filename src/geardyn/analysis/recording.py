@@ -84,6 +84,11 @@ class RecordingPlan:
     channels: tuple[LinearChannel, ...] = field(default=())
 
 
+def recording_margin(grid: TimeGrid) -> int:
+    """Steps of the anti-alias filter's support on each side of the kept window."""
+    return 10 * grid.record_every if grid.record_every > 1 else 0
+
+
 def recording_plan(
     model,
     system: System,
@@ -103,9 +108,7 @@ def recording_plan(
     for ch in channels:
         rec += [int(i) for i in np.flatnonzero(np.any(ch.matrix != 0, axis=0)) if int(i) not in rec]
     q = grid.record_every
-    margin = (
-        10 * q if q > 1 else 0
-    )  # the anti-alias filter's support on each side of the kept window
+    margin = recording_margin(grid)
     first = grid.n_settle_steps - margin  # main-run start, in steps from t = 0 (may be negative)
     return RecordingPlan(
         rec=rec,

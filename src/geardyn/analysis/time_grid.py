@@ -27,6 +27,9 @@ class TimeGrid:
     duration_s: float
     n_settle_steps: int
     n_steps: int
+    #: what ended the transient: "decay" (the fixed rule), "given" (settle_s), or the settle
+    #: monitor's "periodic" / "decay-estimate" / "decay-bound" (:mod:`.settle`)
+    settle_rule: str = "decay"
 
 
 def slowest_decay_rate(system: System) -> float:
@@ -88,6 +91,7 @@ def time_grid(
                 "dt_s", dt_s, f"must divide the output interval 1/output_rate_hz = {t_out:g} s"
             )
         dt = t_out / record_every
+    rule = "given" if settle_s is not None else "decay"
     if settle_s is None:
         sigma = slowest_decay_rate(system)
         settle_s = math.log(1 / settle_decay) / sigma
@@ -103,7 +107,7 @@ def time_grid(
         duration_s = 1.0
     n_settle = math.ceil(settle_s / dt)
     n_steps = max(record_every * 8, math.ceil(duration_s / (record_every * dt)) * record_every)
-    return TimeGrid(dt, record_every, n_settle * dt, n_steps * dt, n_settle, n_steps)
+    return TimeGrid(dt, record_every, n_settle * dt, n_steps * dt, n_settle, n_steps, rule)
 
 
 def _is_number(value) -> bool:

@@ -39,6 +39,7 @@ from .recording import (
 )
 from .resources import default_memory_budget_bytes, format_bytes
 from .sensor_signals import sensor_channels
+from .settle import check_settle, monitored_settle
 from .static import StaticResult, solve_static
 from .time_grid import TimeGrid, slowest_decay_rate, time_grid
 
@@ -142,6 +143,7 @@ def run_response(
     channels: tuple[LinearChannel, ...] = (),
     memory_budget_bytes: int | None = None,
     writer=None,
+    settle: str = "periodic",
 ) -> Response:
     """Time response at one operating point (see module doc).
 
@@ -171,6 +173,13 @@ def run_response(
         (:mod:`.continuation`). The Dataset's time axis still counts from the end of the transient.
     channels : extra linear channels of the accelerations to record (sensors).
     memory_budget_bytes : the most the output may take (default half the machine's memory).
+    settle : how the transient ends when ``settle_s`` is not given: ``"periodic"`` (default) starts
+        from the periodic steady state of the mean system (:mod:`.periodic_start`; a given ``start``
+        is kept) and stops when the settle monitor finds the mesh response steady (:mod:`.settle`),
+        at the latest at the fixed rule; ``"decay"``: the fixed rule ln(1000)/min(zeta w) from the
+        static solution at rest (or ``start``), as before. The attributes ``settle_s`` and
+        ``settle_rule`` say what happened (``periodic_harmonics``, ``settle_windows`` and
+        ``settle_wall_s`` too with the monitor).
     writer : stream the output to a writer instead of memory (:class:`geardyn.results.stream.ZarrRunWriter`,
         for runs larger than memory): the returned Dataset then reads from its store.
     """
@@ -193,16 +202,21 @@ def run_response(
         keep_hz=keep_hz,
     )
     nodes = resolve_nodes(model, nodes)
-    plan = recording_plan(model, system, grid, nodes, (*sensor_channels(system), *channels))
-    if writer is None:
-        _check_budget(plan, grid, nodes, model, memory_budget_bytes)
-    total = plan.n_pre + plan.n_main
     x0, v0 = (
         (st.x.copy(), np.zeros(system.n))
         if start is None
         else (np.array(start[0]), np.array(start[1]))
     )
-    if plan.n_pre:
+    monitor = None
+    if check_settle(settle) == "periodic" and settle_s is None:
+        grid, x0, v0, monitor = monitored_settle(
+            model, system, lrs, grid, scheme, x0, v0, start is None, start_time_s
+        )
+    plan = recording_plan(model, system, grid, nodes, (*sensor_channels(system), *channels))
+    if writer is None:
+        _check_budget(plan, grid, nodes, model, memory_budget_bytes)
+    total = plan.n_pre + plan.n_main
+    if plan.n_pre and monitor is None:
         pre = nm.integrate(
             lrs,
             dt=grid.dt_s,
@@ -240,9 +254,10 @@ def run_response(
         attrs = build_dataset_attributes(
             model, system, grid, plan, scheme, time.perf_counter() - wall0
         )
-        ds = writer.finish(stats, attrs)
+        ds = writer.finish(stats, {**attrs, **(monitor or {})})
     else:
         ds = build_dataset(model, system, recorder, plan, grid, scheme, 0.0, nodes)
+        ds.attrs.update(monitor or {})
         ds.attrs["wall_s"] = time.perf_counter() - wall0
     t_end = start_time_s + plan.t_main + plan.n_main * grid.dt_s
     return Response(ds, (main.final_state[0], main.final_state[1]), st, t_end)
