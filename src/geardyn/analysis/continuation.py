@@ -56,6 +56,7 @@ def _point(ds, direction: str, continued: bool) -> dict:
         "direction": direction,
         "continued": continued,
         "settle_s": float(ds.attrs["settle_s"]),
+        "settle_rule": str(ds.attrs["settle_rule"]),
         "duration_s": len(ds["time"]) / float(ds.attrs["output_rate_hz"]),
         "wall_s": float(ds.attrs["wall_s"]),
         "meshes": meshes,
@@ -87,6 +88,7 @@ def sweep_continued(
     scheme: nm.Newmark | None = None,
     keep_datasets: bool = False,
     progress: Callable[[int, int], None] | None = None,
+    settle: str = "periodic",
 ) -> list[dict]:
     """Time responses at ``speeds_rpm`` in sweep order, each continued from the previous one.
 
@@ -105,12 +107,15 @@ def sweep_continued(
     output_rate_hz, dt_s, nodes, scheme : as :func:`~.transient.run_response`.
     keep_datasets : also return each speed's Dataset (key ``"dataset"``).
     progress : ``progress(speeds_done, n_speeds)``, after each speed.
+    settle : as :func:`~.transient.run_response`: with ``"periodic"`` (default) the first speed
+        starts from the periodic steady state, the others from the previous speed's end, and each
+        settles until the settle monitor finds it steady (:mod:`.settle`).
 
     Returns
     -------
     list of dict
         One per speed, in the order run: ``speed_rpm``, ``torque_nm``, ``direction``, ``continued``
-        (False for the first speed, which starts from the static solution at rest), ``settle_s``,
+        (False for the first speed), ``settle_s``, ``settle_rule``,
         ``duration_s``, ``wall_s`` and ``meshes``: per mesh ``name``, ``contact_law``,
         ``backlash_m``, ``mesh_frequency_hz``, ``force_n`` (mean, max, min, rms, at the full
         simulation rate), ``dynamic_transmission_error_um`` (the same and ``peak_to_peak``),
@@ -137,6 +142,7 @@ def sweep_continued(
             static=static,
             start=start,
             start_time_s=start_time,
+            settle=settle,
         )
         point = _point(response.dataset, direction, continued=previous is not None)
         if keep_datasets:

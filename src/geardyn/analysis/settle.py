@@ -22,8 +22,22 @@ part) and :math:`\\sigma_{min}` the slowest decay rate of the mean system, bound
 come: a transient decays by at least :math:`e^{-\\sigma_{min} T_w}` per window, so the remaining
 changes sum to at most :math:`c_k s_j` (a geometric series). The first window is compared with the
 periodic solution itself (:math:`\\mu = \\sigma = 0`). The transient ends when :math:`c_k <` ``tol``
-(default 1e-3) for ``n_stable`` (2) successive windows: ``settle_rule = "periodic"``; and at the
-latest at the old fixed rule :math:`\\ln(1000)/\\min(\\zeta\\omega)`: ``"decay-bound"``.
+(default 1e-3) for ``n_stable`` (2) successive windows: ``settle_rule = "periodic"``.
+
+When the excitation is not periodic with the window (two meshes and the ball passes of the bearings
+are not harmonics of one another) the residual's statistics keep drifting slowly with the
+incommensurate beats, at about the tolerance, and successive windows need not agree. A second,
+a-priori rule then ends the transient: the start differs from the steady state by at most the start's
+distance from the periodic solution :math:`E_0` (:func:`_start_error`; zero for the periodic start)
+plus the residual's level :math:`S = \\max_k \\max_j (|\\mu_{j,k}| + \\sigma_{j,k}) / s_j`, and a
+transient of the linear system decays at least as :math:`e^{-\\sigma_{min} t}`, so when
+:math:`\\kappa (E_0 + S) e^{-\\sigma_{min}(t - t_0)} <` ``tol`` (:math:`\\kappa` =
+:data:`TRANSIENT_FACTOR` = 3 for the peak over the RMS and the mixing of modes) the transient is
+below the tolerance: ``"decay-estimate"`` (not used with a contact law: the bound needs a linear
+system). At the latest the old fixed rule :math:`\\ln(1000)/\\min(\\zeta\\omega)` ends it:
+``"decay-bound"``. On the DDS preset the kept mesh-force statistics after the ``"decay-estimate"``
+end agree with those of a run settled twice the fixed rule, over the same absolute window, to
+about 1e-6 (the tests check 1e-3).
 
 The window :math:`T_w` (:func:`monitor_window_s`): when every excitation frequency is a whole
 multiple of the lowest one, the excitation is periodic with the lowest one's period, and that period
@@ -130,6 +144,7 @@ def settle(
     window_steps = max(int(window_steps), 8)
     G = system.G[:, terms]
     x, v = np.array(x0, float), np.array(v0, float)
+    estimate = not system.has_contact  # the decay bound holds for a linear system only
     start_error = _start_error(system, periodic, G, terms, x, v, t0)
     done, stable, changes, level = 0, 0, [], 0.0
     prev = (np.zeros(terms.size), np.zeros(terms.size))
@@ -161,7 +176,7 @@ def settle(
         # the transient started at most (start error + steady residual) and decays at sigma_min
         level = max(level, float(np.max((np.abs(mean) + std) / scale)))
         bound = TRANSIENT_FACTOR * (start_error + level) * math.exp(-decay_rate * done * dt)
-        if bound < tol and done >= n_stable * window_steps:
+        if estimate and bound < tol and done >= n_stable * window_steps:
             return Settled(x, v, done, "decay-estimate", window_steps, tuple(changes), _wall(wall0))
     if done < max_steps:  # the rest of the cap
         res = nm.integrate(
@@ -233,12 +248,13 @@ def monitored_settle(model, system, lrs, grid, scheme, x0, v0, periodic_start, t
         decay_rate=sigma,
         scheme=scheme,
     )
+    cap_s = grid.settle_s  # the fixed rule's settle time
     n_settle = done.n_steps + margin if cap else grid.n_settle_steps
     grid = replace(
         grid, n_settle_steps=n_settle, settle_s=n_settle * grid.dt_s, settle_rule=done.rule
     )
     attrs = {
-        "settle_cap_s": cap * grid.dt_s,
+        "settle_cap_s": cap_s,
         "settle_windows": len(done.changes),
         "settle_window_s": done.window_steps * grid.dt_s,
         "settle_tolerance": SETTLE_TOL,

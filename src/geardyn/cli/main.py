@@ -91,6 +91,13 @@ def _add_run(sub) -> None:
         "--revolutions", type=float, help="recorded duration in output-shaft revolutions"
     )
     sp.add_argument("--settle", type=float, help="discarded transient (s); automatic if omitted")
+    sp.add_argument(
+        "--settle-mode",
+        choices=("periodic", "decay"),
+        default="periodic",
+        help="automatic transient: periodic (default: periodic start and settle monitor, capped by "
+        "the fixed rule) or decay (the fixed rule ln(1000)/min(zeta w) from rest)",
+    )
     sp.add_argument("--dt", type=float, help="time step (s); must divide the output interval")
     sp.add_argument(
         "--rate", type=float, default=10_000.0, help="output sample rate (Hz, default 10000)"

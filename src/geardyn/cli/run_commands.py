@@ -147,6 +147,7 @@ def _run(args, model, static, writer):
             duration_s=args.duration,
             output_revolutions=args.revolutions,
             settle_s=args.settle,
+            settle=args.settle_mode,
             dt_s=args.dt,
             keep_hz=args.keep_hz,
             output_rate_hz=args.rate,

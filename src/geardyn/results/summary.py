@@ -227,6 +227,10 @@ def modal_dict(res) -> dict:
     }
 
 
+def _attr_float(ds, name: str) -> float | None:
+    return float(ds.attrs[name]) if name in ds.attrs else None
+
+
 def run_dict(ds, peaks: list[dict]) -> dict:
     """Summary of a time response (:func:`geardyn.analysis.transient.simulate`)."""
     stats = ("mean", "max", "min", "rms")
@@ -238,6 +242,8 @@ def run_dict(ds, peaks: list[dict]) -> dict:
         "steps": int(ds.attrs["steps"]),
         "settle_s": float(ds.attrs["settle_s"]),
         "settle_rule": ds.attrs["settle_rule"],
+        "settle_cap_s": _attr_float(ds, "settle_cap_s"),
+        "settle_wall_s": _attr_float(ds, "settle_wall_s"),
         "duration_s": len(ds["time"]) / float(ds.attrs["output_rate_hz"]),
         "statistics": "mean/max/min/rms at the full simulation rate; series and spectra at the output rate",
         "output_rate_hz": float(ds.attrs["output_rate_hz"]),
