@@ -132,16 +132,19 @@ def settle(
     scheme: nm.Newmark | None = None,
     tol: float = SETTLE_TOL,
     n_stable: int = SETTLE_STABLE,
+    stride: int = 1,
 ) -> Settled:
     """Integrate from (x0, v0) at t0 window by window until the monitored terms' response is steady
     or ``max_steps`` are done (module doc). ``terms``: the monitored terms (e.g. the meshes);
-    ``decay_rate``: :math:`\\sigma_{min}` [1/s] of the mean system."""
+    ``decay_rate``: :math:`\\sigma_{min}` [1/s] of the mean system; ``stride``: the statistics
+    use every ``stride``-th step (a window is a whole number of strides)."""
     if not (isinstance(tol, float | int) and tol > 0):
         raise ValueError(f"tol must be a number > 0, got {tol!r}")
     wall0 = time.perf_counter()
     scheme = scheme or nm.Newmark()
     terms = np.asarray(terms, dtype=np.int64)
-    window_steps = max(int(window_steps), 8)
+    stride = max(int(stride), 1)
+    window_steps = max(-(-int(window_steps) // stride), 8) * stride
     G = system.G[:, terms]
     x, v = np.array(x0, float), np.array(v0, float)
     estimate = not system.has_contact  # the decay bound holds for a linear system only
@@ -158,7 +161,7 @@ def settle(
             v0=v,
             t0=t0 + done * dt,
             scheme=scheme,
-            record_every=1,
+            record_every=stride,
             record_dofs=[],
         )
         x, v = res.final_state[0], res.final_state[1]
@@ -206,6 +209,16 @@ def _start_error(system, periodic, G, terms, x, v, t0) -> float:
     return float(np.max(dq / scale)) if terms.size else 0.0
 
 
+#: samples per period of the fastest mesh the monitor's statistics use
+MONITOR_SAMPLES_PER_MESH_PERIOD = 50
+
+
+def _stride(model, dt: float) -> int:
+    """Steps between the monitor's samples: about 50 per period of the fastest mesh."""
+    f = max((model.mesh_frequency_hz(m) for m in model.meshes), default=0.0)
+    return max(1, int(1.0 / (MONITOR_SAMPLES_PER_MESH_PERIOD * f * dt))) if f > 0 else 1
+
+
 def _wall(wall0: float) -> float:
     return time.perf_counter() - wall0
 
@@ -243,6 +256,7 @@ def monitored_settle(model, system, lrs, grid, scheme, x0, v0, periodic_start, t
         t0=t0,
         max_steps=cap,
         window_steps=max(1, round(window / grid.dt_s)),
+        stride=_stride(model, grid.dt_s),
         terms=meshes or list(range(lrs.n_terms)),
         periodic=ps,
         decay_rate=sigma,
