@@ -37,7 +37,10 @@ def base(dds_model):
 
 def run(model, condition: str = "healthy", seed: int | None = None):
     changed = model.with_changes(fault_changes(model, condition, seed=seed))
-    return changed, simulate(changed, duration_s=DURATION, output_rate_hz=FS)
+    # the fixed settle rule: every condition's kept window at the same absolute time (the settle
+    # monitor ends each condition's transient at its own time, and the comparisons of shaft
+    # sidebands across conditions would then see the beats of the bearing tones as well)
+    return changed, simulate(changed, duration_s=DURATION, output_rate_hz=FS, settle="decay")
 
 
 def housing(ds, bearing=BEARING, direction="z") -> np.ndarray:

@@ -213,3 +213,33 @@ def test_dds_shorter_settle_same_response(dds, rpm):
 def test_settle_choice_is_checked(dds):
     with pytest.raises(ModelError, match="settle"):
         run_response(dds, duration_s=0.01, settle="fast")
+
+
+def test_continued_run_keeps_its_start_and_is_monitored(dds):
+    """A speed step continued from the previous speed's end (as an up-sweep): the start is that
+    state, the monitor ends the transient, and the kept mesh forces agree with a run from rest by the
+    old rule over the same absolute window."""
+    first = run_response(dds, speed_rpm=500.0, duration_s=0.05)
+    t0 = first.final_time_s * 500.0 / 520.0
+    step = run_response(
+        dds,
+        speed_rpm=520.0,
+        duration_s=0.1,
+        static=first.static,
+        start=first.final_state,
+        start_time_s=t0,
+    )
+    ds = step.dataset
+    assert ds.attrs["settle_rule"] in ("periodic", "decay-estimate", "decay-bound")
+    cap = ds.attrs["settle_cap_s"]
+    old = run_response(
+        dds,
+        speed_rpm=520.0,
+        duration_s=0.1,
+        settle="decay",
+        static=first.static,
+        start_time_s=t0 + ds.attrs["settle_s"] - cap,
+    ).dataset
+    for stat in ("rms", "max", "min"):
+        a, b = ds[f"mesh_force_n_{stat}"].values, old[f"mesh_force_n_{stat}"].values
+        assert np.abs(a - b).max() < 1e-3 * np.abs(b).max(), stat

@@ -23,8 +23,11 @@ coefficients of that piecewise-linear function are exactly
 :math:`\\tilde k_j`, :math:`e_j` and :math:`\\dot e_j` are exact; the product
 :math:`\\tilde k_j \\tilde e_j` (a mesh whose stiffness and error vary at one frequency) is sampled on a
 fine grid and transformed (aliasing below 1e-6 of it), and dropped when the two frequencies differ
-(its mean is then zero). Harmonics are kept up to the time step's Nyquist frequency
-:math:`1/(2\\Delta t)` (or ``max_frequency_hz``), those below ``rtol`` of the largest dropped.
+(its mean is then zero). When a term's period is a whole number N of time steps the series is
+instead that of its N samples on the step grid (exact at every step, aliasing included). Harmonics
+are kept up to the time step's Nyquist frequency :math:`1/(2\\Delta t)` (or ``max_frequency_hz``);
+those below ``rtol`` of the largest are dropped in the frequencies without a balanced parametric
+term.
 
 The response of the linear mean system is the sum of the responses to every harmonic of every term
 (two meshes of different frequencies, ball passes of each bearing):
@@ -40,7 +43,23 @@ that of the Newmark recursion itself: with :math:`z = e^{i\\Omega\\Delta t}`,
 :math:`Z = \\bar K + (\\alpha/b)\\,C + (1/b)\\,M` (for the average-acceleration rule
 :math:`\\alpha/b = (2/\\Delta t)\\,i\\tan(\\Omega\\Delta t/2)`, the Tustin map), and a linear
 time-invariant system started there is periodic from its first step, with no period error of the
-scheme to settle. One dense complex solve per harmonic.
+scheme to settle. The receptances :math:`Z^{-1}G` come from the eigenvectors of the state matrix,
+once (:func:`_receptances`; one dense solve per harmonic for a Newmark rule other than average
+acceleration).
+
+**Parametric balance.** The linearised start misses :math:`\\tilde k_j (g_j^T x - g_j^T x_s)`, which
+on the DDS preset (mesh stiffness varying by 52 % peak to peak) is 30-90 % of the dynamic deflection.
+Within each frequency family (the harmonics of one fundamental; two meshes whose frequencies are in
+the ratio of tooth numbers share one when it has at most ``max_parametric_harmonics`` harmonics up
+to the cut-off) the products :math:`\\tilde k_j \\Delta_j(t)` are balanced: the deflections
+:math:`D_h = g^T X_h` solve the real-linear problem :math:`D + R\\,p(D) = -R U` (``R`` the r x r
+receptances, ``p`` the series of the products formed by FFT on a grid of the family's period),
+by GMRES, in term space (r unknowns per harmonic, the family's parametric terms only). This is the
+harmonic balance of the linear time-periodic system within a family; products across incommensurate
+families (a mesh's stiffness times a ball-pass response) are left out. On the DDS preset it brings
+the mesh deflection's error from 28-33 % to 0.5-1.3 % of its dynamic part (about 1 % of the total);
+for a single frequency it is exact (the tests: 1e-9 against the integrator's steady state with
++-40 % stiffness variation).
 
 References
 ----------
