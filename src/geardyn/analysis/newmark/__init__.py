@@ -62,8 +62,11 @@ A. George, J. W. H. Liu, "The evolution of the minimum degree ordering algorithm
 from .contact import ContactCounts as ContactCounts
 from .integrate import integrate as integrate
 from .integrate import integrate_batch as integrate_batch
+from .path import PATHS as PATHS
+from .path import choose_path as choose_path
 from .reference import benchmark as benchmark
 from .reference import integrate_reference as integrate_reference
+from .scheme import ModalInfo as ModalInfo
 from .scheme import Newmark as Newmark
 from .scheme import NewmarkResult as NewmarkResult
 from .scheme import ProgressCallback as ProgressCallback
@@ -75,11 +78,14 @@ from .system import evaluate_terms as evaluate_terms
 __all__ = [
     "ContactCounts",
     "LowRankSystem",
+    "ModalInfo",
     "Newmark",
     "NewmarkResult",
+    "PATHS",
     "RecordChunk",
     "RecordSink",
     "benchmark",
+    "choose_path",
     "evaluate_terms",
     "integrate",
     "integrate_batch",

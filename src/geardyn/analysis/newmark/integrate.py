@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Sequence
+from dataclasses import replace
 
 import numpy as np
 
@@ -24,6 +25,7 @@ from .driver import (
 )
 from .factor import _structure
 from .kernel import _advance, _advance_batch
+from .path import check_path, choose_path
 from .scheme import Newmark, NewmarkResult, ProgressCallback, RecordSink
 from .system import LowRankSystem
 
@@ -43,6 +45,8 @@ def integrate(
     sink: RecordSink | None = None,
     chunk_steps: int | None = None,
     contact_window: tuple[int, int] | None = None,
+    path: str = "auto",
+    modal_cutoff_hz: float | None = None,
 ) -> NewmarkResult:
     """Integrate the system with the Newmark scheme (fast, compiled, low-rank updates).
 
@@ -112,6 +116,19 @@ def integrate(
     contact_window : (int, int), optional
         Steps ``[first, stop)`` over which the contact is counted (:attr:`NewmarkResult.contact`);
         default the steps taken, 1 .. n_steps (step 0 is the initial state).
+    path : {"auto", "block", "modal"}
+        ``"block"``: the block factorisation of :math:`A_0` above. ``"modal"``: the modal basis
+        (:mod:`.modal_basis`): :math:`K_0\\Phi = M\\Phi\\Lambda` is solved once (cached per system), so
+        that in :math:`x = \\Phi\\eta` the constant part is diagonal and each step is a diagonal update
+        plus the rank-*r* Woodbury correction with dense :math:`\\Phi^T G`; the non-proportional part of
+        :math:`C_0` becomes extra rank-one damping terms. Newmark is invariant under the change of
+        basis, so with all modes the result equals the block path's to roundoff. ``"auto"`` (default)
+        takes the cheaper by the cost model of :func:`~.path.choose_path`; the result says which
+        (:attr:`NewmarkResult.path`, :attr:`NewmarkResult.path_reason`).
+    modal_cutoff_hz : float, optional
+        Keep only the modes of natural frequency <= this [Hz] (modal truncation; implies the modal
+        path). Default None: all modes, exact. The a-priori error bound is in
+        :attr:`NewmarkResult.modal`.
 
     Returns
     -------
@@ -125,6 +142,28 @@ def integrate(
     """
     start = time.perf_counter()
     dofs, n_rec = _plan(dt, n_steps, record_every, record_dofs, t0, system.n_dofs)
+    chosen, reason = _resolve_path(system, path, modal_cutoff_hz, n_steps, record_every, dofs)
+    if chosen == "modal":
+        from .modal_run import integrate_modal
+
+        return integrate_modal(
+            system,
+            dt=dt,
+            n_steps=n_steps,
+            x0=x0,
+            v0=v0,
+            scheme=scheme,
+            record_every=record_every,
+            dofs=dofs,
+            t0=t0,
+            progress=progress,
+            sink=sink,
+            chunk_steps=chunk_steps,
+            contact_window=contact_window,
+            modal_cutoff_hz=modal_cutoff_hz,
+            reason=reason,
+            start=start,
+        )
     st = _structure(system, scheme, dt)
     x, v, a = _initial_state(system, x0, v0, t0)
     state = [np.ascontiguousarray(arr[st.perm]) for arr in (x, v, a)]
@@ -147,7 +186,26 @@ def integrate(
         t = _record_times(t0, dt, n_steps, record_every)
     wall = time.perf_counter() - start
     counts = _counts(system, contact, contact_window, n_steps)
-    return _result(t, rec, dofs, dt, n_steps, wall, scheme, _final(st, state), counts)
+    res = _result(t, rec, dofs, dt, n_steps, wall, scheme, _final(st, state), counts)
+    return replace(res, path="block", path_reason=reason)
+
+
+def _resolve_path(
+    system: LowRankSystem,
+    path: str,
+    modal_cutoff_hz: float | None,
+    n_steps: int,
+    record_every: int,
+    dofs: np.ndarray,
+) -> tuple[str, str]:
+    """The path that runs (``"block"`` or ``"modal"``) and why; ValueError for a bad ``path`` or a
+    modal path that does not apply to the system."""
+    check_path(path, modal_cutoff_hz)
+    if path == "auto":
+        if modal_cutoff_hz is not None:
+            return "modal", f"modal: truncation at modal_cutoff_hz={modal_cutoff_hz:g} requested"
+        return choose_path(system, n_steps, record_every=record_every, n_record_dofs=int(dofs.size))
+    return path, f"{path}: requested (path={path!r})"
 
 
 def _check_shared_structure(systems: Sequence[LowRankSystem]) -> None:
@@ -201,6 +259,8 @@ def integrate_batch(
     sink: RecordSink | None = None,
     chunk_steps: int | None = None,
     contact_window: tuple[int, int] | None = None,
+    path: str = "auto",
+    modal_cutoff_hz: float | None = None,
 ) -> list[NewmarkResult]:
     """Integrate several operating points of one structure in one compiled, parallel call.
 
@@ -224,6 +284,9 @@ def integrate_batch(
     dt, n_steps, scheme, record_every, record_dofs, t0, progress, sink, chunk_steps, contact_window
         As in :func:`integrate` (shared by all cases); a streamed chunk's arrays have a leading case
         axis.
+    path, modal_cutoff_hz
+        As in :func:`integrate`; the choice is made once for the batch (on ``systems[0]``), and the
+        modal basis is computed once for all the cases (they share ``M, C0, K0, G``).
 
     Returns
     -------
@@ -235,6 +298,28 @@ def integrate_batch(
     base = systems[0]
     n_cases = len(systems)
     dofs, n_rec = _plan(dt, n_steps, record_every, record_dofs, t0, base.n_dofs)
+    chosen, reason = _resolve_path(base, path, modal_cutoff_hz, n_steps, record_every, dofs)
+    if chosen == "modal":
+        from .modal_run import integrate_modal_batch
+
+        return integrate_modal_batch(
+            systems,
+            dt=dt,
+            n_steps=n_steps,
+            x0=x0,
+            v0=v0,
+            scheme=scheme,
+            record_every=record_every,
+            dofs=dofs,
+            t0=t0,
+            progress=progress,
+            sink=sink,
+            chunk_steps=chunk_steps,
+            contact_window=contact_window,
+            modal_cutoff_hz=modal_cutoff_hz,
+            reason=reason,
+            start=start,
+        )
     st = _structure(base, scheme, dt)
     x0s = _initial_batch("x0", x0, n_cases)
     v0s = _initial_batch("v0", v0, n_cases)
@@ -270,7 +355,13 @@ def integrate_batch(
         wall = time.perf_counter() - start
         empty = [None, None, None, [None] * 4]
         return [
-            _result(None, empty, dofs, dt, n_steps, wall, scheme, _final(st, state, i), counts(i))
+            replace(
+                _result(
+                    None, empty, dofs, dt, n_steps, wall, scheme, _final(st, state, i), counts(i)
+                ),
+                path="block",
+                path_reason=reason,
+            )
             for i in range(n_cases)
         ]
     rec = [np.empty((n_cases, n_rec, dofs.size)) for _ in range(3)]
@@ -281,16 +372,20 @@ def integrate_batch(
     wall = time.perf_counter() - start
     t = _record_times(t0, dt, n_steps, record_every)
     return [
-        _result(
-            t.copy(),
-            [r[i] for r in rec],
-            dofs,
-            dt,
-            n_steps,
-            wall,
-            scheme,
-            _final(st, state, i),
-            counts(i),
+        replace(
+            _result(
+                t.copy(),
+                [r[i] for r in rec],
+                dofs,
+                dt,
+                n_steps,
+                wall,
+                scheme,
+                _final(st, state, i),
+                counts(i),
+            ),
+            path="block",
+            path_reason=reason,
         )
         for i in range(n_cases)
     ]

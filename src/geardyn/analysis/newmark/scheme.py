@@ -139,6 +139,13 @@ class NewmarkResult:
         Per term: steps out of contact, impacts and the other counts of the contact laws over the
         counted steps (:class:`~.contact.ContactCounts`; zero counts for linear terms). With a
         contact law, :attr:`force` is the contact force.
+    path : str
+        The integration path that ran: ``"block"`` (block factorisation of :math:`A_0`) or ``"modal"``
+        (modal basis, :mod:`.modal_basis`); see ``path`` of :func:`~.integrate.integrate`.
+    path_reason : str
+        Why that path: the request, or the cost estimates of the rule (:func:`~.path.choose_path`).
+    modal : ModalInfo or None
+        For a modal run: the modes kept, the cut-off and the a-priori truncation error bound.
 
     With a ``sink`` (a streamed run) the records went to the sink chunk by chunk and ``t`` ... ``force``
     are None.
@@ -159,6 +166,39 @@ class NewmarkResult:
     scheme: Newmark = field(default_factory=Newmark)
     final_state: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
     contact: ContactCounts | None = None
+    path: str = "block"
+    path_reason: str = ""
+    modal: ModalInfo | None = None
+
+
+@dataclass(frozen=True)
+class ModalInfo:
+    """What a modal-basis run kept (:attr:`NewmarkResult.modal`).
+
+    Attributes
+    ----------
+    n_modes : int
+        Modes kept (all of them without a cut-off: the run is then exact, not truncated).
+    n_modes_total : int
+        Modes of the system (its number of DOFs).
+    cutoff_hz : float or None
+        The cut-off [Hz]: modes with natural frequency above it were dropped; None for all modes.
+    error_bound : float
+        A-priori bound of the relative error of the truncation (0 when exact), see
+        :func:`~.modal_basis.truncation_bound`: the static compliance of the force directions carried by
+        the dropped modes, amplified by :math:`1/(1 - (f_{exc}/f_{cut})^2)`.
+    excitation_hz : float
+        The highest excitation frequency [Hz] the bound assumes (:func:`~.modal_basis.excitation_hz`).
+    damping_terms : int
+        Rank-one damping terms added for the non-proportional part of :math:`C_0`.
+    """
+
+    n_modes: int
+    n_modes_total: int
+    cutoff_hz: float | None
+    error_bound: float
+    excitation_hz: float
+    damping_terms: int
 
 
 @dataclass(frozen=True, eq=False)
