@@ -1,9 +1,9 @@
 """The modal-path drivers behind ``integrate(..., path="modal")`` and ``integrate_batch``.
 
-The system in modal coordinates (:mod:`.modal_basis`) is laid out for the compiled kernel of the block
-path as *m* blocks of size 1 (:func:`_modal_structure`): :math:`A_0` is the diagonal
+The system in modal coordinates (:mod:`.modal_basis`) runs in its own compiled kernel
+(:mod:`.modal_kernel`, :func:`_modal_structure`): :math:`A_0` is the diagonal
 :math:`\\lambda_i + a_0 + a_1(\\alpha + \\beta\\lambda_i)`, :math:`W = A_0^{-1}\\hat G` and
-:math:`S = \\hat G^T A_0^{-1}\\hat G` are dense, and the kernel's per-step work is :math:`O(m r)`. The
+:math:`S = \\hat G^T A_0^{-1}\\hat G` are dense, and the per-step work is :math:`O(m r)`. The
 run is always streamed internally: each chunk of modal records is taken back to the recorded DOFs,
 :math:`x_{rec} = \\Phi_{rec,:}\\,\\eta`, by one matrix product per chunk, and the records of the extra
 damping terms are dropped, so the result (or the user's sink) sees exactly what the block path gives.
@@ -16,12 +16,11 @@ from collections.abc import Sequence
 from dataclasses import dataclass, replace
 
 import numpy as np
-import scipy.sparse
 
 from .driver import _counts, _final, _record_times, _result, _stream
 from .factor import _ldl_pattern, _Structure, _symmetrize
-from .kernel import _advance, _advance_batch
 from .modal_basis import excitation_hz, modal_basis, truncation_bound
+from .modal_kernel import _advance_modal, _advance_modal_batch
 from .scheme import ModalInfo, Newmark, NewmarkResult, RecordChunk
 from .system import LowRankSystem, evaluate_terms
 
@@ -72,37 +71,20 @@ def modal_system(system: LowRankSystem, cutoff_hz: float | None) -> _Modal:
 
 
 def _modal_structure(mod: _Modal, scheme: Newmark, dt: float) -> tuple[_Structure, np.ndarray]:
-    """The kernel's structure for the modal system (layout in :mod:`.kernel`), and A0's diagonal."""
+    """The modal kernel's structure (layout in :mod:`.modal_kernel`), and A0's diagonal."""
     a0, a1 = scheme.coefficients(dt)[:2]
-    m, rr = mod.Gm.shape
+    m = mod.lam.size
     A0 = mod.lam + a0 + a1 * mod.cd
     if np.any(A0 <= 0.0):
         raise ValueError("K0 + a0 M + a1 C0 is not positive definite in the modal basis")
     inv = 1.0 / A0
-    blk_ptr = np.arange(m + 1, dtype=np.int64)
-    touch = mod.Gm != 0.0
-    wt_ptr = np.zeros(m + 1, dtype=np.int64)
-    wt_ptr[1:] = np.cumsum(touch.sum(axis=1))
-    wt_idx = np.nonzero(touch)[1].astype(np.int64)
-    PW = np.ascontiguousarray((mod.Gm * inv[:, None])[touch])
-    S, symmetric = _symmetrize((mod.Gm.T * inv) @ mod.Gm, True)
-    Gc = scipy.sparse.csc_matrix(mod.Gm)
-    Gc.sort_indices()
-    gmat = (Gc.indptr.astype(np.int64), Gc.indices.astype(np.int64), np.array(Gc.data, float))
-    kernel_struct = (
-        blk_ptr,
-        np.zeros(m),  # lam: A0^-1 C0 = cd A0^-1 M on every 1 x 1 block
-        np.ascontiguousarray(mod.cd),
-        (np.arange(m, dtype=np.int64), np.full(m, -1, dtype=np.int64), inv, np.zeros(0)),
-        (wt_ptr, wt_idx, wt_ptr[:-1].copy(), PW),
-        gmat,
-        (S, symmetric, *_ldl_pattern(S)),
-    )
+    Gm = np.ascontiguousarray(mod.Gm)
+    W = np.ascontiguousarray(Gm * inv[:, None])
+    S, symmetric = _symmetrize((Gm.T * inv) @ Gm, True)
+    struct = (inv, np.ascontiguousarray(mod.cd), Gm, W, (S, symmetric, *_ldl_pattern(S)))
     ident = np.arange(m, dtype=np.int64)
-    assert rr == mod.Gm.shape[1]
-    return _Structure(
-        perm=ident, iperm=ident, blk_ptr=blk_ptr, lu=[], kernel_struct=kernel_struct
-    ), A0
+    blk_ptr = np.array([0, m], dtype=np.int64)
+    return _Structure(perm=ident, iperm=ident, blk_ptr=blk_ptr, lu=[], kernel_struct=struct), A0
 
 
 def _case(system: LowRankSystem, mod: _Modal, A0: np.ndarray) -> tuple:
@@ -202,12 +184,12 @@ def run_modal(
     if batch:
         state = [np.stack([s[i] for s in states]) for i in range(3)]
         case = tuple(np.stack([c[i] for c in cases]) for i in range(len(cases[0])))
-        kernel, lead = _advance_batch, (n_cases,)
+        kernel, lead = _advance_modal_batch, (n_cases,)
     else:
         state, case, kernel, lead = (
             [np.ascontiguousarray(a) for a in states[0]],
             cases[0],
-            _advance,
+            _advance_modal,
             (),
         )
     out = None
@@ -219,7 +201,7 @@ def run_modal(
         row = 3 * rec_modes.size + 4 * mod.Gm.shape[1]
         rows = max(1, _BUFFER_DOUBLES // (row * n_cases))
         chunk_steps = min(8192, rows * record_every)
-    back = _Back(mod.phi[dofs], r, out, sink)
+    back = _Back(mod.phi[np.ix_(dofs, rec_modes)], r, out, sink)
     args = (
         st,
         case,

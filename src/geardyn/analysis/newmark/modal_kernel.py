@@ -1,0 +1,190 @@
+"""The compiled Newmark step loop of the modal path (numba): :func:`_advance_modal` for one case,
+:func:`_advance_modal_batch` for several in parallel.
+
+In modal coordinates :math:`A_0 = \\mathrm{diag}(\\lambda_i + a_0 + a_1 c_i)` is diagonal and
+:math:`\\hat G` (m x r) dense, so a step is two passes over the modes:
+
+1. :math:`y_0 = A_0^{-1}(\\hat F_0 + p + c\\odot q)` elementwise, accumulating
+   :math:`u = \\hat G^T y_0 + S w`;
+2. after the r x r Woodbury solve (:mod:`.kernel`'s helpers), :math:`x_{n+1} = y_0 + W(w - z)` with
+   :math:`W = A_0^{-1}\\hat G`, the Newmark update, and :math:`\\hat G^T q` for the next step's load,
+
+:math:`6 m r` flops and three reads of an (m x r) array per step, against
+:math:`\\sum_b 2 n_b^2` per block mat-vec on the block path.
+
+Arguments as :func:`.kernel._advance`, with ``struct = (inv, cd, Gm, W, wood)``: ``inv`` the
+reciprocal diagonal of :math:`A_0`, ``cd`` the modal damping, ``Gm`` and ``W`` (m, r) row-major, and
+``wood`` as in :mod:`.kernel` (dense S, symmetric flag, L D L^T pattern).
+"""
+
+import numpy as np
+from numba import njit, prange
+
+from .kernel import (
+    _ldl_correction,
+    _ldl_system,
+    _lu_correction,
+    _lu_solve,
+    _lu_system,
+    _sparse_ldl_solve,
+    _terms_at,
+)
+
+
+@njit(cache=True, fastmath={"contract", "reassoc"})
+def _first_pass(fA, inv, pc, Gm, y, u):  # pragma: no cover - compiled
+    # y = fA + inv * pc and u = Gm^T y.
+    m, r = Gm.shape
+    for j in range(r):
+        u[j] = 0.0
+    for i in range(m):
+        yi = fA[i] + inv[i] * pc[i]
+        y[i] = yi
+        row = Gm[i]
+        for j in range(r):
+            u[j] += row[j] * yi
+
+
+@njit(cache=True, fastmath={"contract", "reassoc"})
+def _second_pass(y, W, Gm, dzb, cd, x, v, a, pc, gq, nc, dtg, dt1g):  # pragma: no cover
+    # x = y + W dzb, the Newmark update, pc = p + cd q of the new state and gq = Gm^T q.
+    a0, a1, a2, a3, a4, a5 = nc
+    m, r = Gm.shape
+    for j in range(r):
+        gq[j] = 0.0
+    for i in range(m):
+        wrow = W[i]
+        acc = y[i]
+        for j in range(r):
+            acc += wrow[j] * dzb[j]
+        ai = a0 * (acc - x[i]) - a2 * v[i] - a3 * a[i]
+        vi = v[i] + dt1g * a[i] + dtg * ai
+        x[i] = acc
+        v[i] = vi
+        a[i] = ai
+        qi = a1 * acc + a4 * vi + a5 * ai
+        pc[i] = a0 * acc + a2 * vi + a3 * ai + cd[i] * qi
+        grow = Gm[i]
+        for j in range(r):
+            gq[j] += grow[j] * qi
+
+
+@njit(cache=True)
+def _start(Gm, cd, x, v, a, nc, pc, gq):  # pragma: no cover - compiled
+    # pc and gq of the current state (start of a chunk).
+    a0, a1, a2, a3, a4, a5 = nc
+    m, r = Gm.shape
+    for j in range(r):
+        gq[j] = 0.0
+    for i in range(m):
+        qi = a1 * x[i] + a4 * v[i] + a5 * a[i]
+        pc[i] = a0 * x[i] + a2 * v[i] + a3 * a[i] + cd[i] * qi
+        for j in range(r):
+            gq[j] += Gm[i, j] * qi
+
+
+@njit(cache=True)
+def _record_modal(idx, x, v, a, kk, ee, eed, c, Gm, rec):  # pragma: no cover - compiled
+    rec_dofs, rec_x, rec_v, rec_a, rec_terms = rec
+    for k in range(rec_dofs.shape[0]):
+        dof = rec_dofs[k]
+        rec_x[idx, k] = x[dof]
+        rec_v[idx, k] = v[dof]
+        rec_a[idx, k] = a[dof]
+    m, r = Gm.shape
+    for j in range(r):
+        dl = 0.0
+        dd = 0.0
+        for i in range(m):
+            dl += Gm[i, j] * x[i]
+            dd += Gm[i, j] * v[i]
+        dl += ee[j]
+        dd += eed[j]
+        rec_terms[0, idx, j] = dl
+        rec_terms[1, idx, j] = dd
+        rec_terms[2, idx, j] = kk[j]
+        rec_terms[3, idx, j] = kk[j] * dl + c[j] * dd
+
+
+@njit(cache=True)
+def _advance_modal(
+    s_begin, s_end, t0, dt, coef, struct, case, state, rec_every, rec, rec_base
+):  # pragma: no cover - compiled
+    """Advance one case on the modal path from step ``s_begin`` to ``s_end`` (state in place)."""
+    inv, cd, Gm, W, wood = struct
+    S, symmetric, order, ch_ptr, ch_rows, ch_sval, s_diag = wood
+    c, k_tab, k_freq, k_phase, e_tab, ed_tab, e_freq, e_phase, fA = case
+    x, v, a = state
+    a0, a1, a2, a3, a4, a5, gamma = coef[0], coef[1], coef[2], coef[3], coef[4], coef[5], coef[6]
+    dtg = dt * gamma
+    dt1g = dt * (1.0 - gamma)
+    nc = (a0, a1, a2, a3, a4, a5)
+    m = x.shape[0]
+    r = c.shape[0]
+    pc, y = np.empty(m), np.empty(m)
+    kk, ee, eed, wv, d = np.empty(r), np.empty(r), np.empty(r), np.empty(r), np.empty(r)
+    sd, u, z, dzb, gq = np.empty(r), np.empty(r), np.empty(r), np.empty(r), np.empty(r)
+    A = np.zeros((r, r))
+    _start(Gm, cd, x, v, a, nc, pc, gq)
+    if s_begin == 0:
+        _terms_at(t0, k_tab, k_freq, k_phase, e_tab, ed_tab, e_freq, e_phase, kk, ee, eed)
+        _record_modal(0 - rec_base, x, v, a, kk, ee, eed, c, Gm, rec)
+    next_record = (s_begin // rec_every + 1) * rec_every
+    for s in range(s_begin, s_end):
+        t1 = t0 + (s + 1) * dt
+        _terms_at(t1, k_tab, k_freq, k_phase, e_tab, ed_tab, e_freq, e_phase, kk, ee, eed)
+        nonnegative = True
+        for j in range(r):
+            wv[j] = c[j] * gq[j] - (kk[j] * ee[j] + c[j] * eed[j])
+            d[j] = kk[j] + a1 * c[j]
+            if d[j] < 0.0:
+                nonnegative = False
+        _first_pass(fA, inv, pc, Gm, y, u)
+        for j in range(r):
+            acc = u[j]
+            for l in range(r):
+                acc += S[j, l] * wv[l]
+            u[j] = acc
+        if symmetric and nonnegative:
+            _ldl_system(order, ch_ptr, ch_rows, ch_sval, s_diag, d, u, sd, z, A)
+            _sparse_ldl_solve(A, z, ch_ptr, ch_rows, r)
+            _ldl_correction(order, wv, sd, z, dzb)
+        else:
+            _lu_system(S, d, u, A, z)
+            _lu_solve(A, z, r)
+            _lu_correction(wv, z, dzb)
+        _second_pass(y, W, Gm, dzb, cd, x, v, a, pc, gq, nc, dtg, dt1g)
+        if s + 1 == next_record:
+            next_record += rec_every
+            _record_modal((s + 1) // rec_every - rec_base, x, v, a, kk, ee, eed, c, Gm, rec)
+
+
+@njit(cache=True, parallel=True)
+def _advance_modal_batch(
+    s_begin, s_end, t0, dt, coef, struct, cases, state, rec_every, rec, rec_base
+):  # pragma: no cover - compiled
+    """:func:`_advance_modal` for every case (leading axis of ``cases``, state and records), in
+    parallel over numba threads."""
+    c, k_tab, k_freq, k_phase, e_tab, ed_tab, e_freq, e_phase, fA = cases
+    x, v, a = state
+    rec_dofs, rec_x, rec_v, rec_a, rec_terms = rec
+    inv, cd, Gm, W, wood = struct
+    S, symmetric, order, ch_ptr, ch_rows, ch_sval, s_diag = wood
+    for ic in prange(x.shape[0]):
+        struct_ic = (inv, cd, Gm, W, (S, symmetric, order, ch_ptr, ch_rows, ch_sval, s_diag))
+        case = (
+            c[ic],
+            k_tab[ic],
+            k_freq[ic],
+            k_phase[ic],
+            e_tab[ic],
+            ed_tab[ic],
+            e_freq[ic],
+            e_phase[ic],
+            fA[ic],
+        )
+        state_ic = (x[ic], v[ic], a[ic])
+        rec_ic = (rec_dofs, rec_x[ic], rec_v[ic], rec_a[ic], rec_terms[ic])
+        _advance_modal(
+            s_begin, s_end, t0, dt, coef, struct_ic, case, state_ic, rec_every, rec_ic, rec_base
+        )
