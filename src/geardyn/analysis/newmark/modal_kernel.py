@@ -2,18 +2,18 @@
 :func:`_advance_modal_batch` for several in parallel.
 
 In modal coordinates :math:`A_0 = \\mathrm{diag}(\\lambda_i + a_0 + a_1 c_i)` is diagonal and
-:math:`\\hat G` (m x r) dense, so a step is two passes over the modes:
+:math:`\\hat G` (m x r) dense, so a step is
 
-1. :math:`y_0 = A_0^{-1}(\\hat F_0 + p + c\\odot q)` elementwise, accumulating
-   :math:`u = \\hat G^T y_0 + S w`;
-2. after the r x r Woodbury solve (:mod:`.kernel`'s helpers), :math:`x_{n+1} = y_0 + W(w - z)` with
+1. :math:`y_0 = A_0^{-1}(\\hat F_0 + p + c\\odot q)` elementwise and :math:`u = \\hat G^T y_0 + S w`;
+2. the r x r Woodbury solve (:mod:`.kernel`'s helpers), :math:`x_{n+1} = y_0 + W(w - z)` with
    :math:`W = A_0^{-1}\\hat G`, the Newmark update, and :math:`\\hat G^T q` for the next step's load,
 
-:math:`6 m r` flops and three reads of an (m x r) array per step, against
-:math:`\\sum_b 2 n_b^2` per block mat-vec on the block path.
+:math:`6 m r` flops in three mat-vecs with the (r, m) arrays, against :math:`\\sum_b 2 n_b^2` per
+block mat-vec on the block path.
 
 Arguments as :func:`.kernel._advance`, with ``struct = (inv, cd, Gm, W, wood)``: ``inv`` the
-reciprocal diagonal of :math:`A_0`, ``cd`` the modal damping, ``Gm`` and ``W`` (m, r) row-major, and
+reciprocal diagonal of :math:`A_0`, ``cd`` the modal damping, ``Gm`` and ``W`` (r, m) row-major
+(:math:`\\hat G^T` and :math:`W^T`), and
 ``wood`` as in :mod:`.kernel` (dense S, symmetric flag, L D L^T pattern).
 """
 
@@ -32,55 +32,88 @@ from .kernel import (
 
 
 @njit(cache=True, fastmath={"contract", "reassoc"})
-def _first_pass(fA, inv, pc, Gm, y, u):  # pragma: no cover - compiled
-    # y = fA + inv * pc and u = Gm^T y.
-    m, r = Gm.shape
-    for j in range(r):
-        u[j] = 0.0
-    for i in range(m):
-        yi = fA[i] + inv[i] * pc[i]
-        y[i] = yi
-        row = Gm[i]
-        for j in range(r):
-            u[j] += row[j] * yi
+def _gemv(A, vec, out):  # pragma: no cover - compiled
+    # out = A vec for A (r, m) row-major: four rows at a time share the loads of vec (vectorised dots).
+    r, m = A.shape
+    j = 0
+    while j + 4 <= r:
+        a0 = A[j]
+        a1 = A[j + 1]
+        a2 = A[j + 2]
+        a3 = A[j + 3]
+        s0 = 0.0
+        s1 = 0.0
+        s2 = 0.0
+        s3 = 0.0
+        for i in range(m):
+            vi = vec[i]
+            s0 += a0[i] * vi
+            s1 += a1[i] * vi
+            s2 += a2[i] * vi
+            s3 += a3[i] * vi
+        out[j] = s0
+        out[j + 1] = s1
+        out[j + 2] = s2
+        out[j + 3] = s3
+        j += 4
+    while j < r:
+        aj = A[j]
+        s0 = 0.0
+        for i in range(m):
+            s0 += aj[i] * vec[i]
+        out[j] = s0
+        j += 1
 
 
-@njit(cache=True, fastmath={"contract", "reassoc"})
-def _second_pass(y, W, Gm, dzb, cd, x, v, a, pc, gq, nc, dtg, dt1g):  # pragma: no cover
-    # x = y + W dzb, the Newmark update, pc = p + cd q of the new state and gq = Gm^T q.
-    a0, a1, a2, a3, a4, a5 = nc
-    m, r = Gm.shape
-    for j in range(r):
-        gq[j] = 0.0
-    for i in range(m):
-        wrow = W[i]
-        acc = y[i]
-        for j in range(r):
-            acc += wrow[j] * dzb[j]
-        ai = a0 * (acc - x[i]) - a2 * v[i] - a3 * a[i]
-        vi = v[i] + dt1g * a[i] + dtg * ai
-        x[i] = acc
-        v[i] = vi
-        a[i] = ai
-        qi = a1 * acc + a4 * vi + a5 * ai
-        pc[i] = a0 * acc + a2 * vi + a3 * ai + cd[i] * qi
-        grow = Gm[i]
-        for j in range(r):
-            gq[j] += grow[j] * qi
+@njit(cache=True, fastmath={"contract"})
+def _gemtv(A, coef, out):  # pragma: no cover - compiled
+    # out += A^T coef for A (r, m) row-major: contiguous axpy updates, four rows at a time.
+    r, m = A.shape
+    j = 0
+    while j + 4 <= r:
+        a0 = A[j]
+        a1 = A[j + 1]
+        a2 = A[j + 2]
+        a3 = A[j + 3]
+        c0 = coef[j]
+        c1 = coef[j + 1]
+        c2 = coef[j + 2]
+        c3 = coef[j + 3]
+        for i in range(m):
+            out[i] += a0[i] * c0 + a1[i] * c1 + a2[i] * c2 + a3[i] * c3
+        j += 4
+    while j < r:
+        aj = A[j]
+        cj = coef[j]
+        for i in range(m):
+            out[i] += aj[i] * cj
+        j += 1
 
 
 @njit(cache=True)
-def _start(Gm, cd, x, v, a, nc, pc, gq):  # pragma: no cover - compiled
-    # pc and gq of the current state (start of a chunk).
+def _newmark_update(y, x, v, a, cd, pc, q, nc, dtg, dt1g):  # pragma: no cover - compiled
+    # The Newmark update from x_{n+1} = y, and q, pc = p + cd q of the new state.
     a0, a1, a2, a3, a4, a5 = nc
-    m, r = Gm.shape
-    for j in range(r):
-        gq[j] = 0.0
-    for i in range(m):
+    for i in range(x.shape[0]):
+        xi = y[i]
+        ai = a0 * (xi - x[i]) - a2 * v[i] - a3 * a[i]
+        vi = v[i] + dt1g * a[i] + dtg * ai
+        x[i] = xi
+        v[i] = vi
+        a[i] = ai
+        qi = a1 * xi + a4 * vi + a5 * ai
+        q[i] = qi
+        pc[i] = a0 * xi + a2 * vi + a3 * ai + cd[i] * qi
+
+
+@njit(cache=True)
+def _start(cd, x, v, a, nc, pc, q):  # pragma: no cover - compiled
+    # q and pc of the current state (start of a chunk).
+    a0, a1, a2, a3, a4, a5 = nc
+    for i in range(x.shape[0]):
         qi = a1 * x[i] + a4 * v[i] + a5 * a[i]
+        q[i] = qi
         pc[i] = a0 * x[i] + a2 * v[i] + a3 * a[i] + cd[i] * qi
-        for j in range(r):
-            gq[j] += Gm[i, j] * qi
 
 
 @njit(cache=True)
@@ -91,13 +124,13 @@ def _record_modal(idx, x, v, a, kk, ee, eed, c, Gm, rec):  # pragma: no cover - 
         rec_x[idx, k] = x[dof]
         rec_v[idx, k] = v[dof]
         rec_a[idx, k] = a[dof]
-    m, r = Gm.shape
+    r, m = Gm.shape
     for j in range(r):
         dl = 0.0
         dd = 0.0
         for i in range(m):
-            dl += Gm[i, j] * x[i]
-            dd += Gm[i, j] * v[i]
+            dl += Gm[j, i] * x[i]
+            dd += Gm[j, i] * v[i]
         dl += ee[j]
         dd += eed[j]
         rec_terms[0, idx, j] = dl
@@ -121,11 +154,12 @@ def _advance_modal(
     nc = (a0, a1, a2, a3, a4, a5)
     m = x.shape[0]
     r = c.shape[0]
-    pc, y = np.empty(m), np.empty(m)
+    pc, y, q = np.empty(m), np.empty(m), np.empty(m)
     kk, ee, eed, wv, d = np.empty(r), np.empty(r), np.empty(r), np.empty(r), np.empty(r)
     sd, u, z, dzb, gq = np.empty(r), np.empty(r), np.empty(r), np.empty(r), np.empty(r)
     A = np.zeros((r, r))
-    _start(Gm, cd, x, v, a, nc, pc, gq)
+    _start(cd, x, v, a, nc, pc, q)
+    _gemv(Gm, q, gq)
     if s_begin == 0:
         _terms_at(t0, k_tab, k_freq, k_phase, e_tab, ed_tab, e_freq, e_phase, kk, ee, eed)
         _record_modal(0 - rec_base, x, v, a, kk, ee, eed, c, Gm, rec)
@@ -139,7 +173,9 @@ def _advance_modal(
             d[j] = kk[j] + a1 * c[j]
             if d[j] < 0.0:
                 nonnegative = False
-        _first_pass(fA, inv, pc, Gm, y, u)
+        for i in range(m):
+            y[i] = fA[i] + inv[i] * pc[i]
+        _gemv(Gm, y, u)
         for j in range(r):
             acc = u[j]
             for l in range(r):
@@ -153,7 +189,9 @@ def _advance_modal(
             _lu_system(S, d, u, A, z)
             _lu_solve(A, z, r)
             _lu_correction(wv, z, dzb)
-        _second_pass(y, W, Gm, dzb, cd, x, v, a, pc, gq, nc, dtg, dt1g)
+        _gemtv(W, dzb, y)
+        _newmark_update(y, x, v, a, cd, pc, q, nc, dtg, dt1g)
+        _gemv(Gm, q, gq)
         if s + 1 == next_record:
             next_record += rec_every
             _record_modal((s + 1) // rec_every - rec_base, x, v, a, kk, ee, eed, c, Gm, rec)

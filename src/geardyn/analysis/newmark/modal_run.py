@@ -78,10 +78,10 @@ def _modal_structure(mod: _Modal, scheme: Newmark, dt: float) -> tuple[_Structur
     if np.any(A0 <= 0.0):
         raise ValueError("K0 + a0 M + a1 C0 is not positive definite in the modal basis")
     inv = 1.0 / A0
-    Gm = np.ascontiguousarray(mod.Gm)
-    W = np.ascontiguousarray(Gm * inv[:, None])
+    Gm = mod.Gm
     S, symmetric = _symmetrize((Gm.T * inv) @ Gm, True)
-    struct = (inv, np.ascontiguousarray(mod.cd), Gm, W, (S, symmetric, *_ldl_pattern(S)))
+    GmT, WT = np.ascontiguousarray(Gm.T), np.ascontiguousarray((Gm * inv[:, None]).T)
+    struct = (inv, np.ascontiguousarray(mod.cd), GmT, WT, (S, symmetric, *_ldl_pattern(S)))
     ident = np.arange(m, dtype=np.int64)
     blk_ptr = np.array([0, m], dtype=np.int64)
     return _Structure(perm=ident, iperm=ident, blk_ptr=blk_ptr, lu=[], kernel_struct=struct), A0

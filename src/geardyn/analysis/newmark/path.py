@@ -1,12 +1,35 @@
 """The choice between the two paths of the fast integrator: ``"block"`` (:mod:`.factor`, the block
 split of :math:`A_0`) and ``"modal"`` (:mod:`.modal_basis`, the constant part diagonalised once).
 
-The rule of ``path="auto"`` is a cost model in floating-point operations (:func:`choose_path`)."""
+The rule of ``path="auto"`` (:func:`choose_path`) is a cost model: an estimate of the run time of each
+path, from its floating-point operations per step and a measured rate, plus the one-off work.
+
+* **block** (per step): the block mat-vecs :math:`2\\sum_b m_b n_b^2` (:math:`m_b` = 1 mat-vec for a
+  block with Rayleigh damping, 2 otherwise), :math:`W` and :math:`G`: :math:`2\\sum_b n_b t_b + 4\\,
+  \\mathrm{nnz}(G)` (:math:`t_b` terms touch block *b*), the r x r solve :math:`r^3/3` and
+  :math:`20 n` for the vector updates. Block matrices larger than the 2 MiB L2 cache run from memory:
+  their mat-vecs cost :data:`_OUT_OF_CACHE` times more.
+* **modal** (per step): :math:`6 m r' + r'^3/3 + 2 r'^2 + 12 m` with *m* modes and :math:`r' = r + p`
+  terms (*p* the rank-one damper terms); per record :math:`(6 d + 4 r') m` to take the records back to
+  *d* recorded DOFs; once, unless cached, the eigen-decomposition :math:`\\approx 10 n^3`.
+* The flops become seconds with the rates :data:`_RATE_BLOCK`, :data:`_RATE_MODAL` (measured on the
+  DDS preset refined 1x-8x, both DOF models, one thread); "modal" is taken when its estimate is below
+  :data:`_MARGIN` times the block one (a margin for the error of the estimate, in favour of the
+  established path).
+
+The modal path is never chosen for a system it does not apply to (contact laws, non-symmetric
+:math:`K_0` or :math:`C_0`, non-proportional damping of rank above n/2), and the reason says why."""
 
 from __future__ import annotations
 
+import hashlib
 import math
+from dataclasses import dataclass
 
+import numpy as np
+
+from .factor import _split_blocks
+from .modal_basis import _key, damping_split, is_cached
 from .system import LowRankSystem
 
 #: The values of the ``path`` keyword of :func:`~.integrate.integrate`.
@@ -35,6 +58,67 @@ def check_path(path: object, modal_cutoff_hz: object) -> None:
         )
 
 
+#: Sustained rates [flop/s] of the compiled loops, block and modal path (one thread).
+_RATE_BLOCK = 8.0e9
+_RATE_MODAL = 4.0e9
+#: Rate [flop/s] of the eigen-decomposition (LAPACK, 10 n^3 flops).
+_RATE_EIGH = 4.0e9
+#: Cost factor of block mat-vecs whose matrices exceed the L2 cache (2 MiB).
+_OUT_OF_CACHE = 3.0
+_L2_BYTES = 2 * 1024 * 1024
+#: "modal" is chosen when its estimated time is below this fraction of the block one.
+_MARGIN = 0.8
+
+
+@dataclass(frozen=True)
+class _Costs:
+    """Per-step flops of each path and the modal path's one-off and per-record flops."""
+
+    block_step: float
+    modal_step: float
+    modal_record_mode: float  # per record and per mode: 4 r' (+ 6 per recorded DOF)
+    modal_once: float
+    n_modes: int
+    n_damper_terms: int
+    not_modal: str
+
+
+_COSTS: dict[bytes, _Costs] = {}
+
+
+def _costs(system: LowRankSystem) -> _Costs:
+    G = np.ascontiguousarray(system.G)
+    key = _key(system) + hashlib.blake2b(G.data, digest_size=20).digest() + str(G.shape).encode()
+    if key not in _COSTS:
+        if len(_COSTS) >= 16:
+            _COSTS.clear()
+        _COSTS[key] = _estimate(system)
+    return _COSTS[key]
+
+
+def _estimate(system: LowRankSystem) -> _Costs:
+    M, C0, K0, G = system.M, system.C0, system.K0, system.G
+    n, r = G.shape
+    *_, U, _, dampers, reason = damping_split(M, C0, K0)
+    if not reason and np.max(np.abs(K0 - K0.T), initial=0.0) > 1e-12 * np.max(np.abs(K0)):
+        reason = "K0 is not symmetric"
+    perm, _, blk_ptr = _split_blocks(M, C0, K0)
+    damped = np.zeros(n, dtype=bool)
+    damped[dampers] = True
+    matvec = gw = 0.0
+    for b in range(blk_ptr.size - 1):
+        idx = perm[blk_ptr[b] : blk_ptr[b + 1]]
+        mats = 2 if np.any(damped[idx]) else 1
+        matvec += 2.0 * mats * idx.size**2
+        gw += 2.0 * idx.size * np.count_nonzero(np.any(G[idx] != 0.0, axis=0))
+    if 8.0 * matvec / 2.0 > _L2_BYTES:
+        matvec *= _OUT_OF_CACHE
+    block = matvec + gw + 4.0 * np.count_nonzero(G) + r**3 / 3.0 + 20.0 * n
+    rr = r + U.shape[1]
+    modal = 6.0 * n * rr + rr**3 / 3.0 + 2.0 * rr**2 + 12.0 * n
+    return _Costs(block, modal, 4.0 * rr, 10.0 * n**3, n, U.shape[1], reason)
+
+
 def choose_path(
     system: LowRankSystem,
     n_steps: int,
@@ -43,5 +127,43 @@ def choose_path(
     n_record_dofs: int | None = None,
     modal_cutoff_hz: float | None = None,
 ) -> tuple[str, str]:
-    """The path ``"auto"`` takes for this run, and why (one line, for the CLI to print)."""
-    return "block", "block: the modal path is not available yet"
+    """The path ``path="auto"`` takes for this run, and why (one line, for the CLI to print).
+
+    Parameters
+    ----------
+    system : LowRankSystem
+    n_steps : int
+        Steps of the run (the one-off eigen-decomposition is spread over them).
+    record_every, n_record_dofs : int
+        The recording of the run (default every step, all DOFs): the modal path pays for taking the
+        records back from the modes.
+    modal_cutoff_hz : float, optional
+        A truncation: the modal path is then required (``"modal"`` when it applies).
+
+    Returns
+    -------
+    (path, reason) : (str, str)
+        ``"block"`` or ``"modal"``; the reason quotes the estimates (module docstring).
+    """
+    if system.has_contact:
+        return "block", "block: the modal path does not support contact laws"
+    c = _costs(system)
+    if c.not_modal:
+        return "block", f"block: the modal path does not apply ({c.not_modal})"
+    if modal_cutoff_hz is not None:
+        return "modal", f"modal: truncation at modal_cutoff_hz={modal_cutoff_hz:g} requested"
+    d = system.n_dofs if n_record_dofs is None else n_record_dofs
+    n_rec = n_steps // record_every + 1
+    once = 0.0 if is_cached(system) else c.modal_once / _RATE_EIGH
+    records = n_rec * c.n_modes * (c.modal_record_mode + 6.0 * d) / _RATE_MODAL
+    t_block = n_steps * c.block_step / _RATE_BLOCK
+    t_modal = n_steps * c.modal_step / _RATE_MODAL + records + once
+    est = (
+        f"estimated {t_block:.3g} s block ({c.block_step / 1e3:.3g} kflop/step) vs {t_modal:.3g} s "
+        f"modal ({c.modal_step / 1e3:.3g} kflop/step, {c.n_damper_terms} damper terms"
+        + (f", eigh {once:.2g} s" if once else ", basis cached")
+        + ")"
+    )
+    if t_modal < _MARGIN * t_block:
+        return "modal", f"modal: {est}"
+    return "block", f"block: {est}"
