@@ -11,24 +11,25 @@ In modal coordinates :math:`A_0 = \\mathrm{diag}(\\lambda_i + a_0 + a_1 c_i)` is
 :math:`6 m r` flops in three mat-vecs with the (r, m) arrays, against :math:`\\sum_b 2 n_b^2` per
 block mat-vec on the block path.
 
+**The r x r solve.** The damper terms (the last *p*, constant :math:`d_c = a_1\\mu > 0`) are
+eliminated once: with :math:`H = I + D^{1/2} S D^{1/2}` split into the *v* (time-varying) and *c*
+terms, :math:`B = S_{vc} D_c^{1/2}`, :math:`K = H_{cc}^{-1} B^T` and :math:`S' = S_{vv} - B K`, each
+step solves only :math:`(I + D_v^{1/2} S' D_v^{1/2})\\hat z_v = D_v^{1/2}(u_v - K^T D_c^{1/2} u_c)`
+(the Schur complement, Golub & Van Loan 2013, §4.2) and
+:math:`\\hat z_c = H_{cc}^{-1} D_c^{1/2} u_c - K D_v^{1/2}\\hat z_v`: :math:`r_v^3/3 + 4 r_v p + p^2`
+flops instead of :math:`(r_v + p)^3/3`. With a negative :math:`d_v` the full system is solved by LU.
+
 Arguments as :func:`.kernel._advance`, with ``struct = (inv, cd, Gm, W, wood)``: ``inv`` the
 reciprocal diagonal of :math:`A_0`, ``cd`` the modal damping, ``Gm`` and ``W`` (r, m) row-major
-(:math:`\\hat G^T` and :math:`W^T`), and
-``wood`` as in :mod:`.kernel` (dense S, symmetric flag, L D L^T pattern).
+(:math:`\\hat G^T` and :math:`W^T`), and ``wood = (S, symmetric, nv, Sp, K, Hinv, sdc)``: dense S,
+whether the symmetric route applies, the number of time-varying terms, :math:`S'`, :math:`K`,
+:math:`H_{cc}^{-1}` and :math:`D_c^{1/2}`.
 """
 
 import numpy as np
 from numba import njit, prange
 
-from .kernel import (
-    _ldl_correction,
-    _ldl_system,
-    _lu_correction,
-    _lu_solve,
-    _lu_system,
-    _sparse_ldl_solve,
-    _terms_at,
-)
+from .kernel import _lu_correction, _lu_solve, _lu_system, _terms_at
 
 
 @njit(cache=True, fastmath={"contract", "reassoc"})
@@ -117,6 +118,44 @@ def _start(cd, x, v, a, nc, pc, q):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
+def _schur_solve(u, d, wv, nv, Sp, K, Hinv, sdc, sd, b, hb, A, dzb):  # pragma: no cover - compiled
+    # dzb = w - D^1/2 H^-1 D^1/2 u with H = I + D^1/2 S D^1/2, the terms nv.. (the dampers: constant
+    # d > 0) eliminated beforehand: H_cc^-1 = Hinv, K = Hinv B^T, Sp = S_vv - B K (module docstring).
+    r = u.shape[0]
+    p = r - nv
+    for j in range(nv):
+        sd[j] = np.sqrt(d[j])
+    for c in range(p):
+        sd[nv + c] = sdc[c]
+        b[nv + c] = sdc[c] * u[nv + c]
+    for c in range(p):
+        acc = 0.0
+        for e in range(p):
+            acc += Hinv[c, e] * b[nv + e]
+        hb[c] = acc
+    for j in range(nv):
+        acc = 0.0
+        for c in range(p):
+            acc += K[c, j] * b[nv + c]
+        b[j] = sd[j] * (u[j] - acc)
+        for l in range(nv):
+            A[j, l] = sd[j] * Sp[j, l] * sd[l]
+        A[j, j] += 1.0
+    _lu_solve(A, b, nv)
+    for j in range(nv):
+        b[j] *= sd[j]
+    for c in range(p):
+        acc = hb[c]
+        for j in range(nv):
+            acc -= K[c, j] * b[j]
+        b[nv + c] = acc
+    for j in range(nv):
+        dzb[j] = wv[j] - b[j]
+    for c in range(p):
+        dzb[nv + c] = wv[nv + c] - sdc[c] * b[nv + c]
+
+
+@njit(cache=True)
 def _record_modal(idx, x, v, a, kk, ee, eed, c, Gm, rec):  # pragma: no cover - compiled
     rec_dofs, rec_x, rec_v, rec_a, rec_terms = rec
     for k in range(rec_dofs.shape[0]):
@@ -145,7 +184,7 @@ def _advance_modal(
 ):  # pragma: no cover - compiled
     """Advance one case on the modal path from step ``s_begin`` to ``s_end`` (state in place)."""
     inv, cd, Gm, W, wood = struct
-    S, symmetric, order, ch_ptr, ch_rows, ch_sval, s_diag = wood
+    S, symmetric, nv, Sp, K, Hinv, sdc = wood
     c, k_tab, k_freq, k_phase, e_tab, ed_tab, e_freq, e_phase, fA = case
     x, v, a = state
     a0, a1, a2, a3, a4, a5, gamma = coef[0], coef[1], coef[2], coef[3], coef[4], coef[5], coef[6]
@@ -157,6 +196,7 @@ def _advance_modal(
     pc, y, q = np.empty(m), np.empty(m), np.empty(m)
     kk, ee, eed, wv, d = np.empty(r), np.empty(r), np.empty(r), np.empty(r), np.empty(r)
     sd, u, z, dzb, gq = np.empty(r), np.empty(r), np.empty(r), np.empty(r), np.empty(r)
+    hb = np.empty(r - nv)
     A = np.zeros((r, r))
     _start(cd, x, v, a, nc, pc, q)
     _gemv(Gm, q, gq)
@@ -171,7 +211,7 @@ def _advance_modal(
         for j in range(r):
             wv[j] = c[j] * gq[j] - (kk[j] * ee[j] + c[j] * eed[j])
             d[j] = kk[j] + a1 * c[j]
-            if d[j] < 0.0:
+            if j < nv and d[j] < 0.0:
                 nonnegative = False
         for i in range(m):
             y[i] = fA[i] + inv[i] * pc[i]
@@ -182,9 +222,7 @@ def _advance_modal(
                 acc += S[j, l] * wv[l]
             u[j] = acc
         if symmetric and nonnegative:
-            _ldl_system(order, ch_ptr, ch_rows, ch_sval, s_diag, d, u, sd, z, A)
-            _sparse_ldl_solve(A, z, ch_ptr, ch_rows, r)
-            _ldl_correction(order, wv, sd, z, dzb)
+            _schur_solve(u, d, wv, nv, Sp, K, Hinv, sdc, sd, z, hb, A, dzb)
         else:
             _lu_system(S, d, u, A, z)
             _lu_solve(A, z, r)
@@ -207,9 +245,9 @@ def _advance_modal_batch(
     x, v, a = state
     rec_dofs, rec_x, rec_v, rec_a, rec_terms = rec
     inv, cd, Gm, W, wood = struct
-    S, symmetric, order, ch_ptr, ch_rows, ch_sval, s_diag = wood
+    S, symmetric, nv, Sp, K, Hinv, sdc = wood
     for ic in prange(x.shape[0]):
-        struct_ic = (inv, cd, Gm, W, (S, symmetric, order, ch_ptr, ch_rows, ch_sval, s_diag))
+        struct_ic = (inv, cd, Gm, W, (S, symmetric, nv, Sp, K, Hinv, sdc))
         case = (
             c[ic],
             k_tab[ic],

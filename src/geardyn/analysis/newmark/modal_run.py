@@ -16,9 +16,10 @@ from collections.abc import Sequence
 from dataclasses import dataclass, replace
 
 import numpy as np
+import scipy.linalg
 
 from .driver import _counts, _final, _record_times, _result, _stream
-from .factor import _ldl_pattern, _Structure, _symmetrize
+from .factor import _Structure, _symmetrize
 from .modal_basis import excitation_hz, modal_basis, truncation_bound
 from .modal_kernel import _advance_modal, _advance_modal_batch
 from .scheme import ModalInfo, Newmark, NewmarkResult, RecordChunk
@@ -81,10 +82,28 @@ def _modal_structure(mod: _Modal, scheme: Newmark, dt: float) -> tuple[_Structur
     Gm = mod.Gm
     S, symmetric = _symmetrize((Gm.T * inv) @ Gm, True)
     GmT, WT = np.ascontiguousarray(Gm.T), np.ascontiguousarray((Gm * inv[:, None]).T)
-    struct = (inv, np.ascontiguousarray(mod.cd), GmT, WT, (S, symmetric, *_ldl_pattern(S)))
+    wood = (S, symmetric, *_eliminate_dampers(S, a1 * mod.mu))
+    struct = (inv, np.ascontiguousarray(mod.cd), GmT, WT, wood)
     ident = np.arange(m, dtype=np.int64)
     blk_ptr = np.array([0, m], dtype=np.int64)
     return _Structure(perm=ident, iperm=ident, blk_ptr=blk_ptr, lu=[], kernel_struct=struct), A0
+
+
+def _eliminate_dampers(S: np.ndarray, d_c: np.ndarray) -> tuple:
+    """``(nv, Sp, K, Hinv, sdc)`` of the modal kernel's Schur solve (:mod:`.modal_kernel`): the last
+    ``p = d_c.size`` terms (constant ``d_c > 0``) eliminated; none when some ``d_c <= 0``."""
+    rr, p = S.shape[0], d_c.size
+    if p == 0 or np.any(d_c <= 0.0):
+        return rr, S.copy(), np.zeros((0, rr)), np.zeros((0, 0)), np.zeros(0)
+    nv = rr - p
+    sdc = np.sqrt(d_c)
+    H = np.eye(p) + sdc[:, None] * S[nv:, nv:] * sdc[None, :]
+    Hinv = scipy.linalg.cho_solve(scipy.linalg.cho_factor(H), np.eye(p))
+    Hinv = 0.5 * (Hinv + Hinv.T)
+    B = S[:nv, nv:] * sdc[None, :]
+    K = Hinv @ B.T
+    Sp = S[:nv, :nv] - B @ K
+    return nv, np.ascontiguousarray(0.5 * (Sp + Sp.T)), np.ascontiguousarray(K), Hinv, sdc
 
 
 def _case(system: LowRankSystem, mod: _Modal, A0: np.ndarray) -> tuple:
