@@ -146,24 +146,7 @@ def integrate(
     if chosen == "modal":
         from .modal_run import integrate_modal
 
-        return integrate_modal(
-            system,
-            dt=dt,
-            n_steps=n_steps,
-            x0=x0,
-            v0=v0,
-            scheme=scheme,
-            record_every=record_every,
-            dofs=dofs,
-            t0=t0,
-            progress=progress,
-            sink=sink,
-            chunk_steps=chunk_steps,
-            contact_window=contact_window,
-            modal_cutoff_hz=modal_cutoff_hz,
-            reason=reason,
-            start=start,
-        )
+        return integrate_modal(system, **_modal_kw(locals(), dofs, reason, start))
     st = _structure(system, scheme, dt)
     x, v, a = _initial_state(system, x0, v0, t0)
     state = [np.ascontiguousarray(arr[st.perm]) for arr in (x, v, a)]
@@ -188,6 +171,27 @@ def integrate(
     counts = _counts(system, contact, contact_window, n_steps)
     res = _result(t, rec, dofs, dt, n_steps, wall, scheme, _final(st, state), counts)
     return replace(res, path="block", path_reason=reason)
+
+
+_MODAL_KEYS = (
+    "dt",
+    "n_steps",
+    "x0",
+    "v0",
+    "scheme",
+    "record_every",
+    "t0",
+    "progress",
+    "sink",
+    "chunk_steps",
+    "contact_window",
+    "modal_cutoff_hz",
+)
+
+
+def _modal_kw(args: dict, dofs: np.ndarray, reason: str, start: float) -> dict:
+    """The keywords of the modal drivers (:mod:`.modal_run`) from the caller's arguments."""
+    return {**{k: args[k] for k in _MODAL_KEYS}, "dofs": dofs, "reason": reason, "start": start}
 
 
 def _resolve_path(
@@ -302,24 +306,7 @@ def integrate_batch(
     if chosen == "modal":
         from .modal_run import integrate_modal_batch
 
-        return integrate_modal_batch(
-            systems,
-            dt=dt,
-            n_steps=n_steps,
-            x0=x0,
-            v0=v0,
-            scheme=scheme,
-            record_every=record_every,
-            dofs=dofs,
-            t0=t0,
-            progress=progress,
-            sink=sink,
-            chunk_steps=chunk_steps,
-            contact_window=contact_window,
-            modal_cutoff_hz=modal_cutoff_hz,
-            reason=reason,
-            start=start,
-        )
+        return integrate_modal_batch(systems, **_modal_kw(locals(), dofs, reason, start))
     st = _structure(base, scheme, dt)
     x0s = _initial_batch("x0", x0, n_cases)
     v0s = _initial_batch("v0", v0, n_cases)
@@ -371,21 +358,10 @@ def integrate_batch(
     )
     wall = time.perf_counter() - start
     t = _record_times(t0, dt, n_steps, record_every)
-    return [
-        replace(
-            _result(
-                t.copy(),
-                [r[i] for r in rec],
-                dofs,
-                dt,
-                n_steps,
-                wall,
-                scheme,
-                _final(st, state, i),
-                counts(i),
-            ),
-            path="block",
-            path_reason=reason,
-        )
-        for i in range(n_cases)
-    ]
+    run = (dofs, dt, n_steps, wall, scheme)
+
+    def one(i: int) -> NewmarkResult:
+        res = _result(t.copy(), [r[i] for r in rec], *run, _final(st, state, i), counts(i))
+        return replace(res, path="block", path_reason=reason)
+
+    return [one(i) for i in range(n_cases)]

@@ -120,11 +120,6 @@ def modal_basis(system: LowRankSystem) -> ModalBasis:
     return basis
 
 
-def is_cached(system: LowRankSystem) -> bool:
-    """Whether the modal basis of the system is already computed (the cost model then omits it)."""
-    return _key(system) in _CACHE
-
-
 def _compute(system: LowRankSystem) -> ModalBasis:
     M, C0, K0 = system.M, system.C0, system.K0
     n = M.shape[0]

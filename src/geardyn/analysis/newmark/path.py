@@ -9,9 +9,11 @@ path, from its floating-point operations per step and a measured rate, plus the 
   \\mathrm{nnz}(G)` (:math:`t_b` terms touch block *b*), the r x r solve :math:`r^3/3` and
   :math:`20 n` for the vector updates. Block matrices larger than the 2 MiB L2 cache run from memory:
   their mat-vecs cost :data:`_OUT_OF_CACHE` times more.
-* **modal** (per step): :math:`6 m r' + r'^3/3 + 2 r'^2 + 12 m` with *m* modes and :math:`r' = r + p`
-  terms (*p* the rank-one damper terms); per record :math:`(6 d + 4 r') m` to take the records back to
-  *d* recorded DOFs; once, unless cached, the eigen-decomposition :math:`\\approx 10 n^3`.
+* **modal** (per step): :math:`6 m r' + r^3/3 + 4 r p + p^2 + 2 r'^2 + 12 m` with *m* modes and
+  :math:`r' = r + p` terms (*p* the rank-one damper terms, eliminated once from the r x r solve,
+  :mod:`.modal_kernel`); per record :math:`(6 d + 4 r') m` to take the records back to
+  *d* recorded DOFs; once, the eigen-decomposition :math:`\\approx 10 n^3` (counted even when the
+  basis is cached, so that the same run always takes the same path).
 * The flops become seconds with the rates :data:`_RATE_BLOCK`, :data:`_RATE_MODAL` (measured on the
   DDS preset refined 1x-8x, both DOF models, one thread); "modal" is taken when its estimate is below
   :data:`_MARGIN` times the block one (a margin for the error of the estimate, in favour of the
@@ -29,7 +31,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .factor import _split_blocks
-from .modal_basis import _key, damping_split, is_cached
+from .modal_basis import _key, damping_split
 from .system import LowRankSystem
 
 #: The values of the ``path`` keyword of :func:`~.integrate.integrate`.
@@ -60,9 +62,9 @@ def check_path(path: object, modal_cutoff_hz: object) -> None:
 
 #: Sustained rates [flop/s] of the compiled loops, block and modal path (one thread).
 _RATE_BLOCK = 8.0e9
-_RATE_MODAL = 4.0e9
+_RATE_MODAL = 6.0e9
 #: Rate [flop/s] of the eigen-decomposition (LAPACK, 10 n^3 flops).
-_RATE_EIGH = 4.0e9
+_RATE_EIGH = 2.0e9
 #: Cost factor of block mat-vecs whose matrices exceed the L2 cache (2 MiB).
 _OUT_OF_CACHE = 3.0
 _L2_BYTES = 2 * 1024 * 1024
@@ -114,8 +116,9 @@ def _estimate(system: LowRankSystem) -> _Costs:
     if 8.0 * matvec / 2.0 > _L2_BYTES:
         matvec *= _OUT_OF_CACHE
     block = matvec + gw + 4.0 * np.count_nonzero(G) + r**3 / 3.0 + 20.0 * n
-    rr = r + U.shape[1]
-    modal = 6.0 * n * rr + rr**3 / 3.0 + 2.0 * rr**2 + 12.0 * n
+    p = U.shape[1]
+    rr = r + p
+    modal = 6.0 * n * rr + r**3 / 3.0 + 4.0 * r * p + p**2 + 2.0 * rr**2 + 12.0 * n
     return _Costs(block, modal, 4.0 * rr, 10.0 * n**3, n, U.shape[1], reason)
 
 
@@ -154,15 +157,14 @@ def choose_path(
         return "modal", f"modal: truncation at modal_cutoff_hz={modal_cutoff_hz:g} requested"
     d = system.n_dofs if n_record_dofs is None else n_record_dofs
     n_rec = n_steps // record_every + 1
-    once = 0.0 if is_cached(system) else c.modal_once / _RATE_EIGH
+    once = c.modal_once / _RATE_EIGH  # counted even when cached: the same run, the same choice
     records = n_rec * c.n_modes * (c.modal_record_mode + 6.0 * d) / _RATE_MODAL
     t_block = n_steps * c.block_step / _RATE_BLOCK
     t_modal = n_steps * c.modal_step / _RATE_MODAL + records + once
     est = (
         f"estimated {t_block:.3g} s block ({c.block_step / 1e3:.3g} kflop/step) vs {t_modal:.3g} s "
         f"modal ({c.modal_step / 1e3:.3g} kflop/step, {c.n_damper_terms} damper terms"
-        + (f", eigh {once:.2g} s" if once else ", basis cached")
-        + ")"
+        + f", eigh {once:.2g} s)"
     )
     if t_modal < _MARGIN * t_block:
         return "modal", f"modal: {est}"
