@@ -7,8 +7,8 @@ path, from its floating-point operations per step and a measured rate, plus the 
 * **block** (per step): the block mat-vecs :math:`2\\sum_b m_b n_b^2` (:math:`m_b` = 1 mat-vec for a
   block with Rayleigh damping, 2 otherwise), :math:`W` and :math:`G`: :math:`2\\sum_b n_b t_b + 4\\,
   \\mathrm{nnz}(G)` (:math:`t_b` terms touch block *b*), the r x r solve :math:`r^3/3` and
-  :math:`20 n` for the vector updates. Block matrices larger than the 2 MiB L2 cache run from memory:
-  their mat-vecs cost :data:`_OUT_OF_CACHE` times more.
+  :math:`20 n` for the vector updates. Block matrices larger than :data:`_CACHE_BYTES` run from
+  memory: their mat-vecs cost :data:`_OUT_OF_CACHE` times more.
 * **modal** (per step): :math:`6 m r' + r^3/3 + 4 r p + p^2 + 2 r'^2 + 12 m` with *m* modes and
   :math:`r' = r + p` terms (*p* the rank-one damper terms, eliminated once from the r x r solve,
   :mod:`.modal_kernel`); per record :math:`(6 d + 4 r') m` to take the records back to
@@ -65,9 +65,10 @@ _RATE_BLOCK = 8.0e9
 _RATE_MODAL = 6.0e9
 #: Rate [flop/s] of the eigen-decomposition (LAPACK, 10 n^3 flops).
 _RATE_EIGH = 2.0e9
-#: Cost factor of block mat-vecs whose matrices exceed the L2 cache (2 MiB).
+#: Cost factor of block mat-vecs whose matrices exceed the caches: measured on the DDS preset, none at
+#: 3.7 MB of block matrices (8x thesis, 4x full), about 3x at 14 MB (8x full).
 _OUT_OF_CACHE = 3.0
-_L2_BYTES = 2 * 1024 * 1024
+_CACHE_BYTES = 6 * 1024 * 1024
 #: "modal" is chosen when its estimated time is below this fraction of the block one.
 _MARGIN = 0.8
 
@@ -113,7 +114,7 @@ def _estimate(system: LowRankSystem) -> _Costs:
         mats = 2 if np.any(damped[idx]) else 1
         matvec += 2.0 * mats * idx.size**2
         gw += 2.0 * idx.size * np.count_nonzero(np.any(G[idx] != 0.0, axis=0))
-    if 8.0 * matvec / 2.0 > _L2_BYTES:
+    if 4.0 * matvec > _CACHE_BYTES:  # 8 bytes per entry, 2 flops per entry
         matvec *= _OUT_OF_CACHE
     block = matvec + gw + 4.0 * np.count_nonzero(G) + r**3 / 3.0 + 20.0 * n
     p = U.shape[1]
