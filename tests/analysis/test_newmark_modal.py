@@ -88,7 +88,7 @@ def test_modal_matches_reference_and_block(name: str) -> None:
     modal = integrate(system, path="modal", **kw)
     block = integrate(system, path="block", **kw)
     ref = integrate_reference(system, **kw)
-    assert modal.path == "modal" and block.path == "block"
+    assert modal.path == "modal" and block.path == "block" and ref.path == "reference"
     assert modal.modal.n_modes == modal.modal.n_modes_total == system.n_dofs
     assert modal.modal.error_bound == 0.0 and modal.modal.cutoff_hz is None
     for field in FIELDS:

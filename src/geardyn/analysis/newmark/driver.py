@@ -117,6 +117,7 @@ def _result(
     scheme: Newmark,
     final_state: tuple | None = None,
     contact: ContactCounts | None = None,
+    path: str = "block",
 ) -> NewmarkResult:
     """The result from the records ``rec = (x, v, a, terms)``, ``terms = (delta, delta_dot, k, force)``."""
     x, v, a, terms = rec
@@ -136,6 +137,8 @@ def _result(
         scheme=scheme,
         final_state=final_state,
         contact=contact,
+        path=path,
+        path_reason="the plain reference integrator" if path == "reference" else "",
     )
 
 

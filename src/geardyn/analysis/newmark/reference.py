@@ -94,7 +94,7 @@ def integrate_reference(
     wall = time.perf_counter() - start
     rec = (rec_x, rec_v, rec_a, rec_terms)
     counts = _counts(system, None, contact_window, n_steps)
-    return _result(t, rec, dofs, dt, n_steps, wall, scheme, (x, v, a), counts)
+    return _result(t, rec, dofs, dt, n_steps, wall, scheme, (x, v, a), counts, path="reference")
 
 
 def benchmark(

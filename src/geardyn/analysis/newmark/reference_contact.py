@@ -186,4 +186,4 @@ def integrate_reference_contact(
     wall = time.perf_counter() - start
     rec = (rec_x, rec_v, rec_a, rec_terms)
     counts = ContactCounts.from_counters(counters)
-    return _result(t, rec, dofs, dt, n_steps, wall, scheme, (x, v, a), counts)
+    return _result(t, rec, dofs, dt, n_steps, wall, scheme, (x, v, a), counts, path="reference")

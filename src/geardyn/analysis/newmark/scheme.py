@@ -141,7 +141,8 @@ class NewmarkResult:
         contact law, :attr:`force` is the contact force.
     path : str
         The integration path that ran: ``"block"`` (block factorisation of :math:`A_0`) or ``"modal"``
-        (modal basis, :mod:`.modal_basis`); see ``path`` of :func:`~.integrate.integrate`.
+        (modal basis, :mod:`.modal_basis`), see ``path`` of :func:`~.integrate.integrate`;
+        ``"reference"`` for :func:`~.reference.integrate_reference`.
     path_reason : str
         Why that path: the request, or the cost estimates of the rule (:func:`~.path.choose_path`).
     modal : ModalInfo or None
