@@ -126,9 +126,20 @@ def test_batch_modal_equals_separate_calls() -> None:
         single = integrate(case, path="modal", x0=x0[i], **kw)
         assert batch[i].path == "modal"
         for field in FIELDS:
-            np.testing.assert_allclose(getattr(batch[i], field), getattr(single, field), rtol=0, atol=0)
+            np.testing.assert_allclose(
+                getattr(batch[i], field), getattr(single, field), rtol=0, atol=0
+            )
         block = integrate(case, path="block", x0=x0[i], **kw)
         assert rel_diff(batch[i].force, block.force) < 1e-9
+    chunks = []
+    streamed = integrate_batch(
+        cases, path="modal", x0=x0, sink=lambda ch: chunks.append(ch.x.copy()), chunk_steps=60, **kw
+    )
+    assert streamed[0].x is None and chunks[0].shape[0] == 3
+    x = np.concatenate(chunks, axis=1)
+    for i in range(3):
+        np.testing.assert_array_equal(x[i], batch[i].x)
+        np.testing.assert_array_equal(streamed[i].final_state[0], batch[i].final_state[0])
 
 
 def test_modal_streaming_recording_and_progress() -> None:
@@ -169,7 +180,9 @@ def dds_thesis():
 
 def test_truncation_error_below_its_bound_and_shrinking() -> None:
     system = dds_thesis()
-    x0 = np.linalg.solve(system.K0 + (system.G * system.k_table.mean(axis=1)) @ system.G.T, system.F0)
+    x0 = np.linalg.solve(
+        system.K0 + (system.G * system.k_table.mean(axis=1)) @ system.G.T, system.F0
+    )
     kw = dict(dt=1e-5, n_steps=3000, x0=x0)
     full = integrate(system, path="modal", **kw)
     bounds, errors = [], []
