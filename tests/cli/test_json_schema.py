@@ -20,6 +20,7 @@ COMMANDS = {
     "mesh-stiffness": ["mesh-stiffness", str(PRESET)],
     "run": ["run", str(PRESET), "--duration", "0.05"],
     "bench": ["bench", "--steps", "2000", "--reference-steps", "100"],
+    "bench-sizes": ["bench", "--sizes", "--quick"],
     "dataset": ["dataset", str(PRESET), "--conditions", "healthy", "--speeds", "960", "--duration", "0.05"],
 }
 

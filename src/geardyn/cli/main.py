@@ -157,6 +157,16 @@ def _add_bench(sub) -> None:
     sp.add_argument("--sweep", action="store_true", help="the sweep benchmark (200 speeds x 0.5 s)")
     sp.add_argument("--sweep-cases", type=int, default=200, help="speeds of --sweep (default 200)")
     sp.add_argument(
+        "--sizes",
+        action="store_true",
+        help="the size benchmark: every integrator path on the model (default: DDS preset) refined "
+        "1x, 2x, 4x, 8x, thesis and full DOF models, against the plain reference; growth "
+        "exponent and issue 13's targets",
+    )
+    sp.add_argument(
+        "--quick", action="store_true", help="with --sizes: refinements 1x and 2x, short timings"
+    )
+    sp.add_argument(
         "--set", action="append", metavar="PATH=VALUE", help="with --sweep: change the model"
     )
 

@@ -259,6 +259,12 @@ def _run_text(model, d: dict, peaks: list[dict], *, streamed: bool) -> str:
 
 
 def cmd_bench(args) -> None:
+    from .bench_sizes_commands import check_sizes_args, cmd_bench_sizes
+
+    check_sizes_args(args)
+    if getattr(args, "sizes", False):
+        cmd_bench_sizes(args)
+        return
     if getattr(args, "sweep", False):
         from .sweep_commands import cmd_bench_sweep
 

@@ -1,0 +1,138 @@
+"""``geardyn bench --sizes``: the quick run's JSON, agreement with the plain reference on every row,
+the derived figures (computed, not their speed: machines differ) and the bad options."""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import json
+import math
+
+import jsonschema
+import pytest
+from conftest import ROOT
+
+from geardyn.analysis.bench_sizes import TARGETS, derived, run_size_benchmark
+from geardyn.cli import main
+
+SCHEMA = json.loads((ROOT / "docs" / "schemas" / "bench-sizes.schema.json").read_text())
+
+
+@pytest.fixture(scope="module")
+def quick():
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        assert main(["bench", "--sizes", "--quick", "--json"]) == 0
+    return json.loads(out.getvalue())
+
+
+def test_quick_json_follows_its_schema(quick):
+    assert quick["schema"] == "geardyn.bench-sizes/1"
+    assert quick["quick"] is True
+    jsonschema.validate(quick, SCHEMA)
+
+
+def test_rows_cover_both_dof_models_and_both_refinements(quick):
+    rows = {(r["dof_model"], r["refinement"]): r for r in quick["rows"]}
+    assert set(rows) == {("thesis", 1), ("thesis", 2), ("full", 1), ("full", 2)}
+    for dm in ("thesis", "full"):
+        # refining every shaft element twice nearly doubles the DOFs (the gears' and housing's stay)
+        assert 1.6 < rows[(dm, 2)]["n_dofs"] / rows[(dm, 1)]["n_dofs"] < 2.0
+    assert rows[("full", 1)]["n_dofs"] > rows[("thesis", 1)]["n_dofs"]
+    for r in quick["rows"]:
+        assert set(r["steps_per_s"]) == set(quick["paths"])
+        assert r["auto_path"] in quick["paths"]
+        assert r["best_path"] == max(r["steps_per_s"], key=r["steps_per_s"].get)
+
+
+def test_every_path_agrees_with_the_reference_on_every_row(quick):
+    for r in quick["rows"]:
+        assert r["reference_steps"] >= 20
+        assert set(r["max_relative_difference"]) == set(quick["paths"])
+        for path, diff in r["max_relative_difference"].items():
+            assert diff <= 1e-8, (r["dof_model"], r["refinement"], path, diff)
+    worst = max(max(r["max_relative_difference"].values()) for r in quick["rows"])
+    assert quick["max_relative_difference"] == worst
+
+
+def test_derived_figures_are_computed(quick):
+    assert math.isfinite(quick["growth_exponent"])
+    for value in [*quick["growth_exponent_by_path"].values(),
+                  *quick["growth_exponent_by_dof_model"].values()]:
+        assert math.isfinite(value)
+    preset = next(r for r in quick["rows"] if (r["dof_model"], r["refinement"]) == ("thesis", 1))
+    assert quick["dds_steps_per_s"] == max(preset["steps_per_s"].values())
+    largest = next(r for r in quick["rows"] if (r["dof_model"], r["refinement"]) == ("full", 2))
+    assert quick["largest_model"]["n_dofs"] == largest["n_dofs"]
+    assert quick["speedup_largest"] == pytest.approx(
+        max(largest["steps_per_s"].values()) / largest["steps_per_s"]["block"]
+    )
+    assert quick["speedup_largest"] >= 1.0
+    ratio = quick["batch_steps_per_s"] / quick["batch_threads"] / quick["single_steps_per_s"]
+    assert quick["batch_per_core_ratio"] == pytest.approx(ratio)
+    for name, t in quick["targets"].items():
+        relation, target = TARGETS[name]
+        assert (t["relation"], t["target"], t["value"]) == (relation, target, quick[name])
+        assert t["met"] == (t["value"] <= target if relation == "<=" else t["value"] >= target)
+
+
+def _row(dm: str, k: int, n: int, rates: dict) -> dict:
+    return {
+        "dof_model": dm, "refinement": k, "n_dofs": n, "steps_per_s": rates, "best_path":
+        max(rates, key=rates.get), "max_relative_difference": dict.fromkeys(rates, 1e-12),
+    }
+
+
+def test_growth_exponent_is_the_slope_of_the_cost_per_step():
+    # block: time per step = 1e-8 n^2; modal: 1e-7 n^1.2 (faster from n = 18 on); the 2000-DOF
+    # row is past the fit's 1,200 DOF and its rate is off the law, so it must not count
+    rows = [
+        _row("full", k, n, {"block": 1 / (1e-8 * n**2), "modal": 1 / (1e-7 * n**1.2)})
+        for k, n in ((1, 100), (2, 200), (4, 400), (8, 800))
+    ]
+    rows.append(_row("full", 16, 2000, {"block": 1.0, "modal": 1.0}))
+    batch = {"single": {"block": 1e6, "modal": 5e5}, "batch": {"block": 3e6}, "threads": 2}
+    d = derived(rows, batch)
+    assert d["growth_exponent_by_path"]["block"] == pytest.approx(2.0, abs=1e-12)
+    assert d["growth_exponent_by_path"]["modal"] == pytest.approx(1.2, abs=1e-12)
+    assert d["growth_exponent"] == pytest.approx(1.2, abs=1e-12)
+    assert d["batch_per_core_ratio"] == pytest.approx(1.5)
+    assert d["targets"]["growth_exponent"]["met"] and d["targets"]["batch_per_core_ratio"]["met"]
+
+
+def test_the_text_has_the_table_and_the_targets(capsys):
+    assert main(["bench", "--sizes", "--quick"]) == 0
+    out = capsys.readouterr().out
+    assert "block steps/s" in out and "max rel. diff" in out
+    for name in TARGETS:
+        assert name in out
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["bench", "--quick"],
+        ["bench", "--sizes", "--sweep"],
+        ["bench", "--sizes", "--contact", "separation"],
+        ["bench", "--sizes", "--dof-model", "full"],
+        ["bench", "--sizes", "--speed", "1000"],
+    ],
+)
+def test_bad_options_exit_2(capsys, argv):
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert "geardyn: error:" in err and ("--sizes" in err or "--quick" in err)
+
+
+@pytest.mark.parametrize(
+    "kw, field",
+    [
+        ({"refinements": (0,)}, "refinements"),
+        ({"dof_models": ("clamped",)}, "dof_models"),
+        ({"target_s": -1.0}, "target_s"),
+        ({"min_window": 50, "max_window": 10}, "max_window"),
+    ],
+)
+def test_bad_arguments_name_the_field(kw, field):
+    with pytest.raises(ValueError, match=field):
+        run_size_benchmark(**kw)
