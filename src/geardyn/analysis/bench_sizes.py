@@ -76,12 +76,15 @@ def _path_kw(path: str | None) -> dict:
     return {} if path is None or available_paths() == ["block"] else {"path": path}
 
 
-def _auto_path(lrs, dt: float) -> str:
-    """The path ``path="auto"`` runs (``block`` when the integrator has only that one)."""
+def _auto_path(lrs, dt: float, n_steps: int) -> tuple[str, str]:
+    """The path ``path="auto"`` takes, and why, for a run like the timed ones (``n_steps``, no
+    records); ``block`` when the integrator has only that one."""
     if available_paths() == ["block"]:
-        return "block"
-    res = nm.integrate(lrs, dt=dt, n_steps=1, record_every=1, record_dofs=[], path="auto")
-    return str(getattr(res, "path", "auto"))
+        return "block", "block: the only path of this integrator"
+    if hasattr(nm, "choose_path"):
+        return nm.choose_path(lrs, n_steps, record_every=n_steps, n_record_dofs=0)
+    res = nm.integrate(lrs, dt=dt, n_steps=n_steps, record_every=n_steps, record_dofs=[])
+    return str(res.path), str(getattr(res, "path_reason", ""))
 
 
 def _run(lrs, dt, state, t0, path, n_steps, **kw):
@@ -92,7 +95,7 @@ def _run(lrs, dt, state, t0, path, n_steps, **kw):
 
 def time_path(lrs, dt: float, state, t0: float, path: str, *, target_s: float, repeats: int):
     """(steps/s of the step loop, steps timed, set-up s) of one path (module doc)."""
-    quiet = dict(record_dofs=[])
+    quiet = dict(record_dofs=[0])  # one DOF recorded at the end: negligible
     _run(lrs, dt, state, t0, path, 2, record_every=2, **quiet)  # compile / load the cache
     setup = min(
         _run(lrs, dt, state, t0, path, 1, record_every=1, **quiet).wall_s for _ in range(repeats)
@@ -145,7 +148,8 @@ def measure_row(model, refinement: int, *, settle_steps: int, timing: dict, wind
     """One row of the table (module doc) for one model."""
     static, lrs, dt = prepare(model)
     pre = nm.integrate(
-        lrs, dt=dt, n_steps=settle_steps, x0=static.x, record_every=settle_steps, record_dofs=[]
+        lrs, dt=dt, n_steps=settle_steps, x0=static.x, record_every=settle_steps, record_dofs=[0],
+        **_path_kw("block"),
     )
     state, t0 = pre.final_state[:2], settle_steps * dt
     paths = available_paths()
@@ -154,6 +158,7 @@ def measure_row(model, refinement: int, *, settle_steps: int, timing: dict, wind
         rates[p], steps[p], setups[p] = time_path(lrs, dt, state, t0, p, **timing)
     diffs, n_ref, ref_rate = agreement(lrs, dt, state, t0, paths, **window)
     best = max(rates, key=rates.get)
+    auto, reason = _auto_path(lrs, dt, steps["block"])
     return {
         "dof_model": model.dof_model,
         "refinement": int(refinement),
@@ -164,7 +169,8 @@ def measure_row(model, refinement: int, *, settle_steps: int, timing: dict, wind
         "timed_steps": steps,
         "setup_s": setups,
         "best_path": best,
-        "auto_path": _auto_path(lrs, dt),
+        "auto_path": auto,
+        "auto_reason": reason,
         "max_relative_difference": diffs,
         "reference_steps": int(n_ref),
         "reference_steps_per_s": float(ref_rate),
@@ -187,7 +193,7 @@ def batch_rates(model, *, target_s: float, repeats: int) -> dict:
         n = max(int(target_s * out["single"][p] * BATCH_THREADS / BATCH_CASES), 1000)
         numba.set_num_threads(min(BATCH_THREADS, numba.config.NUMBA_NUM_THREADS))
         try:
-            kw = dict(dt=dt, x0=x0, record_every=n, record_dofs=[], **_path_kw(p))
+            kw = dict(dt=dt, x0=x0, record_every=n, record_dofs=[0], **_path_kw(p))
             nm.integrate_batch(cases, n_steps=2, **{**kw, "record_every": 2})
             setup = min(
                 nm.integrate_batch(cases, n_steps=1, **{**kw, "record_every": 1})[0].wall_s
