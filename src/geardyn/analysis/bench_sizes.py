@@ -93,24 +93,35 @@ def _run(lrs, dt, state, t0, path, n_steps, **kw):
     )
 
 
-def time_path(lrs, dt: float, state, t0: float, path: str, *, target_s: float, repeats: int):
-    """(steps/s of the step loop, steps timed, set-up s) of one path (module doc)."""
+def _calibrate(lrs, dt: float, state, t0: float, path: str, target_s: float, repeats: int):
+    """(steps for about ``target_s`` of stepping, set-up s) of one path, after a warm-up call."""
     quiet = dict(record_dofs=[0])  # one DOF recorded at the end: negligible
     _run(lrs, dt, state, t0, path, 2, record_every=2, **quiet)  # compile / load the cache
     setup = min(
         _run(lrs, dt, state, t0, path, 1, record_every=1, **quiet).wall_s for _ in range(repeats)
     )
-    probe = 200
+    probe = 100
     while True:
         wall = _run(lrs, dt, state, t0, path, probe, record_every=probe, **quiet).wall_s - setup
-        if wall > 0.05 * target_s or probe >= 10_000_000:
+        if wall > 0.15 * target_s or probe >= 10_000_000:
             break
-        probe *= 10
-    n = max(int(target_s * probe / max(wall, 1e-9)), probe)
-    walls = [
-        _run(lrs, dt, state, t0, path, n, record_every=n, **quiet).wall_s for _ in range(repeats)
-    ]
-    return n / max(min(walls) - setup, 1e-12), n, setup
+        probe *= 4
+    return max(int(target_s * probe / max(wall, 1e-9)), probe), setup
+
+
+def time_paths(lrs, dt: float, state, t0: float, paths, *, target_s: float, repeats: int):
+    """({path: steps/s of the step loop}, {path: steps timed}, {path: set-up s}) (module doc).
+
+    The timed runs of the paths alternate (block, modal, block, ...), so that a disturbance from
+    the rest of the machine falls on all of them alike; the best of ``repeats`` counts."""
+    plan = {p: _calibrate(lrs, dt, state, t0, p, target_s, repeats) for p in paths}
+    walls = {p: math.inf for p in paths}
+    for _ in range(repeats):
+        for p, (n, _setup) in plan.items():
+            res = _run(lrs, dt, state, t0, p, n, record_every=n, record_dofs=[0])
+            walls[p] = min(walls[p], res.wall_s)
+    rates = {p: n / max(walls[p] - setup, 1e-12) for p, (n, setup) in plan.items()}
+    return rates, {p: n for p, (n, _) in plan.items()}, {p: s for p, (_, s) in plan.items()}
 
 
 def agreement(lrs, dt, state, t0, paths, *, budget_s: float, min_window: int, max_window: int):
@@ -153,9 +164,7 @@ def measure_row(model, refinement: int, *, settle_steps: int, timing: dict, wind
     )
     state, t0 = pre.final_state[:2], settle_steps * dt
     paths = available_paths()
-    rates, steps, setups = {}, {}, {}
-    for p in paths:
-        rates[p], steps[p], setups[p] = time_path(lrs, dt, state, t0, p, **timing)
+    rates, steps, setups = time_paths(lrs, dt, state, t0, paths, **timing)
     diffs, n_ref, ref_rate = agreement(lrs, dt, state, t0, paths, **window)
     best = max(rates, key=rates.get)
     auto, reason = _auto_path(lrs, dt, steps["block"])
@@ -181,31 +190,37 @@ def measure_row(model, refinement: int, *, settle_steps: int, timing: dict, wind
 def batch_rates(model, *, target_s: float, repeats: int) -> dict:
     """Steps/s of ``integrate_batch`` (:data:`BATCH_CASES` speeds of the model, 100-3000 rpm,
     :data:`BATCH_THREADS` threads) and of ``integrate`` on the first case alone (one thread), per
-    path, best of ``repeats`` (no records; the set-up taken off as in :func:`time_path`)."""
+    path, no records, the set-up taken off as in :func:`time_paths`; the single and batched runs
+    alternate and the best of ``repeats`` of each counts."""
     static = solve_static(model, ste=False)
     cases = [to_low_rank(static.system.at_speed(s)) for s in np.linspace(100, 3000, BATCH_CASES)]
     x0, dt = static.x.copy(), 1e-5
-    threads = numba.get_num_threads()
-    out = {"single": {}, "batch": {}}
+    state = (x0, np.zeros_like(x0))
+    n_threads = min(BATCH_THREADS, numba.config.NUMBA_NUM_THREADS)
+    out = {"single": {}, "batch": {}, "threads": n_threads}
     for p in available_paths():
-        state = (x0, np.zeros_like(x0))
-        out["single"][p] = time_path(cases[0], dt, state, 0.0, p, target_s=target_s, repeats=repeats)[0]
-        n = max(int(target_s * out["single"][p] * BATCH_THREADS / BATCH_CASES), 1000)
-        numba.set_num_threads(min(BATCH_THREADS, numba.config.NUMBA_NUM_THREADS))
+        n1, setup1 = _calibrate(cases[0], dt, state, 0.0, p, target_s, repeats)
+        nb = max(n1 * n_threads // BATCH_CASES, 100)
+        kw = dict(dt=dt, x0=x0, record_dofs=[0], **_path_kw(p))
+        walls = [math.inf, math.inf]
+        numba.set_num_threads(n_threads)
         try:
-            kw = dict(dt=dt, x0=x0, record_every=n, record_dofs=[0], **_path_kw(p))
-            nm.integrate_batch(cases, n_steps=2, **{**kw, "record_every": 2})
-            setup = min(
-                nm.integrate_batch(cases, n_steps=1, **{**kw, "record_every": 1})[0].wall_s
+            nm.integrate_batch(cases, n_steps=2, record_every=2, **kw)
+            setup_b = min(
+                nm.integrate_batch(cases, n_steps=1, record_every=1, **kw)[0].wall_s
                 for _ in range(repeats)
             )
-            wall = min(nm.integrate_batch(cases, n_steps=n, **kw)[0].wall_s for _ in range(repeats))
-            wall = max(wall - setup, 1e-12)
+            for _ in range(repeats):
+                numba.set_num_threads(1)
+                walls[0] = min(walls[0], _run(cases[0], dt, state, 0.0, p, n1, record_every=n1,
+                                              record_dofs=[0]).wall_s)
+                numba.set_num_threads(n_threads)
+                res = nm.integrate_batch(cases, n_steps=nb, record_every=nb, **kw)
+                walls[1] = min(walls[1], res[0].wall_s)
         finally:
             numba.set_num_threads(1)
-        out["batch"][p] = BATCH_CASES * n / wall
-    numba.set_num_threads(threads)
-    out["threads"] = min(BATCH_THREADS, numba.config.NUMBA_NUM_THREADS)
+        out["single"][p] = n1 / max(walls[0] - setup1, 1e-12)
+        out["batch"][p] = BATCH_CASES * nb / max(walls[1] - setup_b, 1e-12)
     return out
 
 
