@@ -31,9 +31,11 @@ from __future__ import annotations
 
 import inspect
 import math
+import os
 import resource
 import time
 from collections.abc import Callable
+from datetime import UTC, datetime
 
 import numba
 import numpy as np
@@ -296,7 +298,8 @@ def run_size_benchmark(
     _check(refinements, dof_models, target_s, repeats, settle_steps, min_window, max_window)
     if model is None or not hasattr(model, "with_dof_model"):
         model = load_model(model or preset_path())
-    start = time.perf_counter()
+    start, load_start = time.perf_counter(), os.getloadavg()[0]
+    date = datetime.now(UTC).strftime("%Y-%m-%dT%H:%M:%SZ")
     timing = dict(target_s=target_s, repeats=repeats)
     window = dict(budget_s=reference_budget_s, min_window=min_window, max_window=max_window)
     total = len(refinements) * len(dof_models) + 1
@@ -331,6 +334,9 @@ def run_size_benchmark(
         **derived(rows, batch),
         "peak_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0,
         "wall_s": time.perf_counter() - start,
+        "date_utc": date,
+        "cpu_count": os.cpu_count(),
+        "load_average_1min": {"start": load_start, "end": os.getloadavg()[0]},
     }
 
 

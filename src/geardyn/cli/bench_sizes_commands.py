@@ -83,7 +83,9 @@ def sizes_text(d: dict) -> str:
         f" ({exps})",
         f"batched: {_num(d['batch_steps_per_s'])} steps/s on {d['batch_threads']} threads over "
         f"{d['batch_cases']} cases; single {_num(d['single_steps_per_s'])} steps/s; "
-        f"peak RSS {d['peak_rss_mb']:.0f} MB; {d['wall_s']:.0f} s",
+        f"peak RSS {d['peak_rss_mb']:.0f} MB; {d['wall_s']:.0f} s; {d['date_utc']}, load average "
+        f"{d['load_average_1min']['start']:.1f}-{d['load_average_1min']['end']:.1f} on "
+        f"{d['cpu_count']} CPUs",
         "targets:",
     ]
     for name, t in d["targets"].items():
