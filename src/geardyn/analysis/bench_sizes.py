@@ -141,6 +141,11 @@ def agreement(lrs, dt, state, t0, paths, *, budget_s: float, min_window: int, ma
     return diffs, window, window / ref.wall_s
 
 
+def _peak_rss_mb() -> float:
+    """The process's peak resident memory so far (``getrusage``; imports included) [MB]."""
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+
+
 def prepare(model):
     """(static solution, LowRankSystem, dt) of a model; dt is the time step of
     :func:`~.time_grid.time_grid` (as ``geardyn bench`` uses)."""
@@ -186,6 +191,7 @@ def measure_row(model, refinement: int, *, settle_steps: int, timing: dict, wind
         "reference_steps": int(n_ref),
         "reference_steps_per_s": float(ref_rate),
         "window_start_s": float(t0),
+        "peak_rss_mb": _peak_rss_mb(),
     }
 
 
@@ -332,7 +338,7 @@ def run_size_benchmark(
         "reference_budget_s": float(reference_budget_s),
         "rows": rows,
         **derived(rows, batch),
-        "peak_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0,
+        "peak_rss_mb": _peak_rss_mb(),
         "wall_s": time.perf_counter() - start,
         "date_utc": date,
         "cpu_count": os.cpu_count(),
