@@ -51,6 +51,8 @@ def test_every_path_agrees_with_the_reference_on_every_row(quick):
         assert set(r["max_relative_difference"]) == set(quick["paths"])
         for path, diff in r["max_relative_difference"].items():
             assert diff <= 1e-8, (r["dof_model"], r["refinement"], path, diff)
+        for path, diff in r["max_relative_difference_force"].items():
+            assert diff <= 1e-8, (r["dof_model"], r["refinement"], path, "force", diff)
     worst = max(max(r["max_relative_difference"].values()) for r in quick["rows"])
     assert quick["max_relative_difference"] == worst
 
@@ -80,6 +82,7 @@ def _row(dm: str, k: int, n: int, rates: dict) -> dict:
     return {
         "dof_model": dm, "refinement": k, "n_dofs": n, "steps_per_s": rates, "best_path":
         max(rates, key=rates.get), "max_relative_difference": dict.fromkeys(rates, 1e-12),
+        "max_relative_difference_force": dict.fromkeys(rates, 1e-11),
     }
 
 
@@ -136,3 +139,10 @@ def test_bad_options_exit_2(capsys, argv):
 def test_bad_arguments_name_the_field(kw, field):
     with pytest.raises(ValueError, match=field):
         run_size_benchmark(**kw)
+
+
+def test_the_loop_rate_takes_the_setup_off_but_at_most_half_the_call():
+    from geardyn.analysis.bench_sizes import _loop_rate
+
+    assert _loop_rate(1000, 1.0, 0.2) == pytest.approx(1250.0)
+    assert _loop_rate(1000, 1.0, 0.9) == pytest.approx(2000.0)  # a noisy set-up: bounded

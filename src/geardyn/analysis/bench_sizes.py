@@ -7,8 +7,9 @@ For every model (one row):
   split :math:`A_0` with the Woodbury correction; ``modal`` when the installed integrator has it),
   one thread, no records. The call's set-up (splitting, factorisation, eigen-decomposition) is
   timed apart (``setup_s``: best of ``repeats`` one-step calls) and taken off, so the rate is the
-  step loop's: :math:`n / (t_n - t_{setup})` with :math:`n` chosen for about ``target_s`` of
-  stepping, the best of ``repeats`` runs after a warm-up call that compiles;
+  step loop's: :math:`n / (t_n - t_{setup})` (:func:`_loop_rate`) with :math:`n` chosen for about
+  ``target_s`` of stepping (and at least four set-ups' time), the best of ``repeats`` runs after
+  a warm-up call that compiles;
 * ``auto_path``: the path ``path="auto"`` picks;
 * ``max_relative_difference`` of each path against the plain reference
   :func:`~geardyn.analysis.newmark.integrate_reference` on the same window from the same state:
@@ -96,19 +97,28 @@ def _run(lrs, dt, state, t0, path, n_steps, **kw):
 
 
 def _calibrate(lrs, dt: float, state, t0: float, path: str, target_s: float, repeats: int):
-    """(steps for about ``target_s`` of stepping, set-up s) of one path, after a warm-up call."""
+    """(steps for about ``target_s`` of stepping, and at least 4 set-ups' time; set-up s) of one
+    path, after a warm-up call; the set-up is the best of at least 3 one-step calls."""
     quiet = dict(record_dofs=[0])  # one DOF recorded at the end: negligible
     _run(lrs, dt, state, t0, path, 2, record_every=2, **quiet)  # compile / load the cache
     setup = min(
-        _run(lrs, dt, state, t0, path, 1, record_every=1, **quiet).wall_s for _ in range(repeats)
+        _run(lrs, dt, state, t0, path, 1, record_every=1, **quiet).wall_s
+        for _ in range(max(repeats, 3))
     )
     probe = 100
     while True:
         wall = _run(lrs, dt, state, t0, path, probe, record_every=probe, **quiet).wall_s - setup
-        if wall > 0.15 * target_s or probe >= 10_000_000:
+        if wall > 0.15 * max(target_s, 4 * setup) or probe >= 10_000_000:
             break
         probe *= 4
-    return max(int(target_s * probe / max(wall, 1e-9)), probe), setup
+    per_step = max(wall, 1e-9) / probe
+    return max(int(max(target_s, 4 * setup) / per_step), probe), setup
+
+
+def _loop_rate(n: int, wall: float, setup: float) -> float:
+    """Steps/s of the step loop: ``n / (wall - setup)``, the set-up counted as at most half the
+    call (a noisy set-up time cannot inflate the rate more than twice)."""
+    return n / max(wall - setup, 0.5 * wall)
 
 
 def time_paths(lrs, dt: float, state, t0: float, paths, *, target_s: float, repeats: int):
@@ -122,23 +132,31 @@ def time_paths(lrs, dt: float, state, t0: float, paths, *, target_s: float, repe
         for p, (n, _setup) in plan.items():
             res = _run(lrs, dt, state, t0, p, n, record_every=n, record_dofs=[0])
             walls[p] = min(walls[p], res.wall_s)
-    rates = {p: n / max(walls[p] - setup, 1e-12) for p, (n, setup) in plan.items()}
+    rates = {p: _loop_rate(n, walls[p], setup) for p, (n, setup) in plan.items()}
     return rates, {p: n for p, (n, _) in plan.items()}, {p: s for p, (_, s) in plan.items()}
 
 
 def agreement(lrs, dt, state, t0, paths, *, budget_s: float, min_window: int, max_window: int):
-    """({path: max relative difference}, reference steps, reference steps/s) on one window."""
+    """Each path against the plain reference on one window from ``state``: ({path: relative
+    difference of the displacements}, {path: of the term forces}, reference steps, reference
+    steps/s).
+
+    The displacement measure :math:`\\max|x_p - x_r| / \\max|x_r|` is scaled by the largest DOF,
+    a shaft's rotation; the term forces' (:math:`f_j = k_j\\delta_j + c_j\\dot\\delta_j`, mesh
+    and bearing forces, :math:`\\max|f_p - f_r| / \\max|f_r|`) is the stricter check of the
+    vibration itself."""
     kw = dict(dt=dt, x0=state[0], v0=state[1], t0=t0)
     probe = nm.integrate_reference(lrs, n_steps=3, **kw)
     per_step = probe.wall_s / 3
     window = int(min(max(budget_s / per_step, min_window), max_window))
     ref = nm.integrate_reference(lrs, n_steps=window, **kw)
-    scale = float(np.max(np.abs(ref.x)))
-    diffs = {}
+    scale, force_scale = float(np.max(np.abs(ref.x))), float(np.max(np.abs(ref.force)))
+    dx, df = {}, {}
     for p in paths:
         fast = nm.integrate(lrs, n_steps=window, **kw, **_path_kw(p))
-        diffs[p] = float(np.max(np.abs(fast.x - ref.x)) / scale)
-    return diffs, window, window / ref.wall_s
+        dx[p] = float(np.max(np.abs(fast.x - ref.x)) / scale)
+        df[p] = float(np.max(np.abs(fast.force - ref.force)) / force_scale)
+    return dx, df, window, window / ref.wall_s
 
 
 def _peak_rss_mb() -> float:
@@ -172,7 +190,7 @@ def measure_row(model, refinement: int, *, settle_steps: int, timing: dict, wind
     state, t0 = pre.final_state[:2], settle_steps * dt
     paths = available_paths()
     rates, steps, setups = time_paths(lrs, dt, state, t0, paths, **timing)
-    diffs, n_ref, ref_rate = agreement(lrs, dt, state, t0, paths, **window)
+    diffs, force_diffs, n_ref, ref_rate = agreement(lrs, dt, state, t0, paths, **window)
     best = max(rates, key=rates.get)
     auto, reason = _auto_path(lrs, dt, steps["block"])
     return {
@@ -188,6 +206,7 @@ def measure_row(model, refinement: int, *, settle_steps: int, timing: dict, wind
         "auto_path": auto,
         "auto_reason": reason,
         "max_relative_difference": diffs,
+        "max_relative_difference_force": force_diffs,
         "reference_steps": int(n_ref),
         "reference_steps_per_s": float(ref_rate),
         "window_start_s": float(t0),
@@ -216,7 +235,7 @@ def batch_rates(model, *, target_s: float, repeats: int) -> dict:
             nm.integrate_batch(cases, n_steps=2, record_every=2, **kw)
             setup_b = min(
                 nm.integrate_batch(cases, n_steps=1, record_every=1, **kw)[0].wall_s
-                for _ in range(repeats)
+                for _ in range(max(repeats, 3))
             )
             for _ in range(repeats):
                 numba.set_num_threads(1)
@@ -227,8 +246,8 @@ def batch_rates(model, *, target_s: float, repeats: int) -> dict:
                 walls[1] = min(walls[1], res[0].wall_s)
         finally:
             numba.set_num_threads(1)
-        out["single"][p] = n1 / max(walls[0] - setup1, 1e-12)
-        out["batch"][p] = BATCH_CASES * nb / max(walls[1] - setup_b, 1e-12)
+        out["single"][p] = _loop_rate(n1, walls[0], setup1)
+        out["batch"][p] = _loop_rate(BATCH_CASES * nb, walls[1], setup_b)
     return out
 
 
@@ -273,6 +292,9 @@ def derived(rows: list[dict], batch: dict) -> dict:
         "batch_cases": BATCH_CASES,
         "batch_per_core_ratio": max(batch["batch"].values()) / batch["threads"] / single,
         "max_relative_difference": max(max(r["max_relative_difference"].values()) for r in rows),
+        "max_relative_difference_force": max(
+            max(r["max_relative_difference_force"].values()) for r in rows
+        ),
     }
     out["targets"] = {name: _target(name, out[name]) for name in TARGETS}
     return out

@@ -59,13 +59,14 @@ def sizes_text(d: dict) -> str:
     """The table of the rows and the targets."""
     paths = d["paths"]
     header = ["DOF model", "refinement", "n_dofs", *[f"{p} steps/s" for p in paths], "auto",
-              "ref. window", "max rel. diff"]
+              "ref. window", "max rel. diff", "forces"]
     rows = [
         [
             r["dof_model"], f"{r['refinement']}x", r["n_dofs"],
             *[_num(r["steps_per_s"].get(p)) for p in paths],
             r["auto_path"], r["reference_steps"],
             f"{max(r['max_relative_difference'].values()):.1e}",
+            f"{max(r['max_relative_difference_force'].values()):.1e}",
         ]
         for r in d["rows"]
     ]
