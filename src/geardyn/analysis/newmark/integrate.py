@@ -24,6 +24,7 @@ from .driver import (
 )
 from .factor import _structure
 from .kernel import _advance, _advance_batch
+from .lanes_driver import lanes_kernel, pad, trimmed_sink, use_lanes
 from .scheme import Newmark, NewmarkResult, ProgressCallback, RecordSink
 from .system import LowRankSystem
 
@@ -201,6 +202,7 @@ def integrate_batch(
     sink: RecordSink | None = None,
     chunk_steps: int | None = None,
     contact_window: tuple[int, int] | None = None,
+    lanes: bool | None = None,
 ) -> list[NewmarkResult]:
     """Integrate several operating points of one structure in one compiled, parallel call.
 
@@ -209,6 +211,12 @@ def integrate_batch(
     frequencies, phases and ``F0``. :math:`A_0` is split and factorised once for all cases, and the
     cases run in parallel over numba threads (``numba.set_num_threads`` or ``NUMBA_NUM_THREADS``).
     Each case gives the same result as :func:`integrate` on it alone.
+
+    With linear terms (no contact law) the cases run in SIMD lanes (:mod:`.lanes`): groups of
+    :data:`~.lanes_ops.LANES` cases side by side, every inner loop of the step vectorised across them,
+    the groups in parallel (the last group padded by repeating a case, its copies dropped). Per case
+    the arithmetic is the same up to the order of the sums in the block mat-vecs: the results agree
+    with :func:`integrate` to roundoff (about 1e-14 relative) instead of bit for bit.
 
     Parameters
     ----------
@@ -224,6 +232,10 @@ def integrate_batch(
     dt, n_steps, scheme, record_every, record_dofs, t0, progress, sink, chunk_steps, contact_window
         As in :func:`integrate` (shared by all cases); a streamed chunk's arrays have a leading case
         axis.
+    lanes : bool, optional
+        ``None`` (default): the lanes kernel when the terms are linear and there are at least
+        ``LANES`` (4) cases, the per-case kernel otherwise; ``True`` forces the lanes (a ValueError
+        with contact laws), ``False`` the per-case kernel.
 
     Returns
     -------
@@ -244,10 +256,14 @@ def integrate_batch(
         *(np.stack([getattr(s, name) for s in systems]) for name in _CASE_FIELDS),
         np.stack([st.solve_A0(s.F0) for s in systems]),
     )
-    kernel, contact, extra = _advance_batch, None, ()
+    kernel, contact, extra, n_alloc = _advance_batch, None, (), n_cases
     if base.has_contact:
         contact = _contact_args(systems, states, t0, contact_window, n_steps, batch=True)
         kernel, extra = _advance_contact_batch, (contact,)
+    if use_lanes(lanes, base, n_cases):  # padded to whole groups; the copies are dropped
+        kernel, cases, state = lanes_kernel, pad(cases, n_cases), list(pad(state, n_cases))
+        n_alloc = state[0].shape[0]
+        sink = None if sink is None else trimmed_sink(sink, n_cases)
 
     def counts(i: int):
         return _counts(systems[i], contact, contact_window, n_steps, i)
@@ -257,7 +273,7 @@ def integrate_batch(
             st,
             cases,
             state,
-            (n_cases,),
+            (n_alloc,),
             base.n_terms,
             dofs,
             scheme,
@@ -273,8 +289,8 @@ def integrate_batch(
             _result(None, empty, dofs, dt, n_steps, wall, scheme, _final(st, state, i), counts(i))
             for i in range(n_cases)
         ]
-    rec = [np.empty((n_cases, n_rec, dofs.size)) for _ in range(3)]
-    rec.append(np.empty((n_cases, 4, n_rec, base.n_terms)))
+    rec = [np.empty((n_alloc, n_rec, dofs.size)) for _ in range(3)]
+    rec.append(np.empty((n_alloc, 4, n_rec, base.n_terms)))
     _run(
         kernel, st, cases, state, rec, dofs, scheme, dt, n_steps, t0, record_every, progress, extra
     )

@@ -1,0 +1,77 @@
+"""Driving the lanes kernel (:mod:`.lanes`) from :func:`.integrate.integrate_batch`: when it applies,
+padding the batch to whole groups of :data:`~.lanes_ops.LANES` cases, the sink that drops the padding,
+and compiling with LLVM's SLP vectoriser on."""
+
+from __future__ import annotations
+
+import contextlib
+from collections.abc import Iterator
+from dataclasses import replace
+
+import numba
+import numpy as np
+
+from .lanes import LANES, _advance_lanes
+from .scheme import RecordChunk, RecordSink
+from .system import LowRankSystem
+
+
+def use_lanes(lanes: bool | None, base: LowRankSystem, n_cases: int) -> bool:
+    """Whether a batch runs in lanes: ``lanes=None`` (automatic) when the terms are linear (no contact
+    law) and there are at least :data:`LANES` cases; ``True`` forces it (not with contact laws),
+    ``False`` keeps the per-case kernel."""
+    if lanes is None:
+        return not base.has_contact and n_cases >= LANES
+    if not isinstance(lanes, bool | np.bool_):
+        raise ValueError(f"lanes must be None, True or False, got {lanes!r}")
+    if lanes and base.has_contact:
+        raise ValueError(
+            "lanes=True needs linear terms: the systems have contact laws (system.contact), which "
+            "run in the per-case contact kernel (use lanes=None or False)"
+        )
+    return bool(lanes)
+
+
+def padded_cases(n_cases: int) -> int:
+    """The number of cases rounded up to whole groups of :data:`LANES`."""
+    return -(-n_cases // LANES) * LANES
+
+
+def pad(arrays, n_cases: int) -> tuple:
+    """Per-case arrays (leading case axis) padded to :func:`padded_cases` by repeating the last case
+    (its copies are integrated and dropped)."""
+    n_pad = padded_cases(n_cases)
+    if n_pad == n_cases:
+        return tuple(np.ascontiguousarray(arr) for arr in arrays)
+    idx = np.minimum(np.arange(n_pad), n_cases - 1)
+    return tuple(np.ascontiguousarray(arr[idx]) for arr in arrays)
+
+
+def trimmed_sink(sink: RecordSink, n_cases: int) -> RecordSink:
+    """``sink`` fed with the chunks of the first ``n_cases`` cases only (views, no copies)."""
+
+    def trimmed(chunk: RecordChunk) -> None:
+        names = ("x", "v", "a", "delta", "delta_dot", "k", "force")
+        sink(replace(chunk, **{name: getattr(chunk, name)[:n_cases] for name in names}))
+
+    return trimmed
+
+
+@contextlib.contextmanager
+def _slp() -> Iterator[None]:
+    # LLVM's SLP vectoriser packs the unrolled lane loops into vector instructions; numba leaves it off
+    # by default (NUMBA_SLP_VECTORIZE). The flag is read when a function is compiled: turned on around
+    # the calls of the lanes kernel (which compile it, or load it from the cache), and restored.
+    old = numba.config.SLP_VECTORIZE
+    numba.config.SLP_VECTORIZE = 1
+    try:
+        yield
+    finally:
+        numba.config.SLP_VECTORIZE = old
+
+
+def lanes_kernel(*args) -> None:
+    """:func:`.lanes._advance_lanes` (the arguments of :func:`.kernel._advance_batch`), compiled with
+    the SLP vectoriser."""
+    with _slp():
+        _advance_lanes(*args)

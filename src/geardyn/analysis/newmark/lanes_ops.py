@@ -1,0 +1,423 @@
+"""The compiled helpers of the lanes kernel (:mod:`.lanes`): each applies one part of the step of
+:func:`.kernel._advance` to :data:`LANES` cases held side by side, arrays ``(n, LANES)`` per DOF and
+``(r, LANES)`` per term, the lanes innermost and contiguous. Where a sum runs over an index, its
+accumulators are tuples of :data:`LANES` floats (:func:`_fma8`): numba keeps them in registers, each
+lane's sum is sequential, and the SLP vectoriser packs the eight lanes into two AVX2 registers."""
+
+import numpy as np
+from numba import njit
+
+from .kernel import _lu_solve
+
+_FAST = {"contract"}
+_ZERO8 = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+
+#: Cases per group (two AVX2 registers of doubles: enough independent accumulators to hide the
+#: latency of the fused multiply-adds). The tuple helpers below are written for 8.
+LANES = 8
+
+
+@njit(cache=True)
+def _load8(arr, i):  # pragma: no cover - compiled
+    return (arr[i, 0], arr[i, 1], arr[i, 2], arr[i, 3], arr[i, 4], arr[i, 5], arr[i, 6], arr[i, 7])
+
+
+@njit(cache=True, fastmath=_FAST)
+def _fma8(acc, b, v):  # pragma: no cover - compiled
+    # acc + b v, lane by lane.
+    return (
+        acc[0] + b * v[0],
+        acc[1] + b * v[1],
+        acc[2] + b * v[2],
+        acc[3] + b * v[3],
+        acc[4] + b * v[4],
+        acc[5] + b * v[5],
+        acc[6] + b * v[6],
+        acc[7] + b * v[7],
+    )
+
+
+@njit(cache=True, fastmath=_FAST)
+def _add_to(arr, i, acc):  # pragma: no cover - compiled
+    # arr[i, :] += acc.
+    for l in range(LANES):
+        arr[i, l] += acc[l]
+
+
+@njit(cache=True, fastmath=_FAST)
+def _axpy_to(arr, i, b, v):  # pragma: no cover - compiled
+    # arr[i, :] += b v.
+    for l in range(LANES):
+        arr[i, l] += b * v[l]
+
+
+@njit(cache=True)
+def _put(arr, i, acc):  # pragma: no cover - compiled
+    for l in range(LANES):
+        arr[i, l] = acc[l]
+
+@njit(cache=True, error_model="numpy")
+def _interp3(table, ic, j, n_samples, freq_hz, phase, t):  # pragma: no cover - compiled
+    # kernel._interp on table[ic]: the same operations in the same order.
+    s = freq_hz * t + phase
+    s = s - np.floor(s)
+    pos = s * n_samples
+    fl = np.floor(pos)
+    w = pos - fl
+    i0 = int(fl)
+    if i0 >= n_samples:
+        i0 -= n_samples
+    i1 = i0 + 1
+    if i1 >= n_samples:
+        i1 -= n_samples
+    v0 = table[ic, j, i0]
+    return v0 + w * (table[ic, j, i1] - v0)
+
+
+@njit(cache=True, error_model="numpy")
+def _terms_lanes(t, c0, tables, kk, ee, eed):  # pragma: no cover - compiled
+    # kk, ee, eed (r, LANES) = k(t), e(t), edot(t) of the cases c0 .. c0 + LANES - 1.
+    k_tab, k_freq, k_phase, e_tab, ed_tab, e_freq, e_phase = tables
+    n_k = k_tab.shape[2]
+    n_e = e_tab.shape[2]
+    for j in range(kk.shape[0]):
+        for l in range(LANES):
+            ic = c0 + l
+            kk[j, l] = _interp3(k_tab, ic, j, n_k, k_freq[ic, j], k_phase[ic, j], t)
+            ee[j, l] = _interp3(e_tab, ic, j, n_e, e_freq[ic, j], e_phase[ic, j], t)
+            eed[j, l] = _interp3(ed_tab, ic, j, n_e, e_freq[ic, j], e_phase[ic, j], t)
+
+
+@njit(cache=True, fastmath=_FAST, error_model="numpy")
+def _low_rank_lanes(a1, cl, g_ptr, g_idx, g_val, q, kk, ee, eed, wv, d):  # pragma: no cover
+    # wv = c G^T q - (k e + c edot) and d = k + a1 c, lane by lane; whether every d >= 0.
+    nonnegative = True
+    for j in range(cl.shape[0]):
+        gq = _ZERO8
+        for m in range(g_ptr[j], g_ptr[j + 1]):
+            gq = _fma8(gq, g_val[m], _load8(q, g_idx[m]))
+        cj, kj = _load8(cl, j), _load8(kk, j)
+        _put(wv, j, _load_term(cj, gq, kj, _load8(ee, j), _load8(eed, j)))
+        dj = _add_scaled(kj, a1, cj)
+        _put(d, j, dj)
+        for l in range(LANES):
+            if dj[l] < 0.0:
+                nonnegative = False
+    return nonnegative
+
+
+@njit(cache=True, fastmath=_FAST, error_model="numpy")
+def _gemv_lanes(B, ptr, blk_ptr, vec, out):  # pragma: no cover - compiled
+    # out_b += B_b vec_b on every block b with ptr[b] >= 0 (B_b row-major at B[ptr[b]:]), for the
+    # LANES lanes of the (n, LANES) arrays; four rows at a time (eight independent vector
+    # accumulators), the loads of vec shared by the rows.
+    for b in range(blk_ptr.shape[0] - 1):
+        off = ptr[b]
+        if off < 0:
+            continue
+        i0 = blk_ptr[b]
+        nb = blk_ptr[b + 1] - i0
+        Bs = B[off : off + nb * nb]
+        m = 0
+        while m + 4 <= nb:
+            r0 = m * nb
+            acc0 = acc1 = acc2 = acc3 = _ZERO8
+            for j in range(nb):
+                vj = _load8(vec, i0 + j)
+                acc0 = _fma8(acc0, Bs[r0 + j], vj)
+                acc1 = _fma8(acc1, Bs[r0 + nb + j], vj)
+                acc2 = _fma8(acc2, Bs[r0 + 2 * nb + j], vj)
+                acc3 = _fma8(acc3, Bs[r0 + 3 * nb + j], vj)
+            _add_to(out, i0 + m, acc0)
+            _add_to(out, i0 + m + 1, acc1)
+            _add_to(out, i0 + m + 2, acc2)
+            _add_to(out, i0 + m + 3, acc3)
+            m += 4
+        while m < nb:
+            r0 = m * nb
+            acc0 = _ZERO8
+            for j in range(nb):
+                acc0 = _fma8(acc0, Bs[r0 + j], _load8(vec, i0 + j))
+            _add_to(out, i0 + m, acc0)
+            m += 1
+
+
+@njit(cache=True, fastmath=_FAST, error_model="numpy")
+def _axpy_lanes(BT, ptr, blk_ptr, wt_ptr, wt_idx, vec, out):  # pragma: no cover - compiled
+    # out_b += W_b vec[terms of b] on every block b (W_b^T row-major at BT[ptr[b]:]), lane by lane:
+    # row by row, the terms' contributions summed in registers first.
+    for b in range(blk_ptr.shape[0] - 1):
+        t_lo = wt_ptr[b]
+        nt = wt_ptr[b + 1] - t_lo
+        i0 = blk_ptr[b]
+        nb = blk_ptr[b + 1] - i0
+        c0 = ptr[b]
+        for m in range(nb):
+            acc = _ZERO8
+            for tl in range(nt):
+                acc = _fma8(acc, BT[c0 + tl * nb + m], _load8(vec, wt_idx[t_lo + tl]))
+            _add_to(out, i0 + m, acc)
+
+
+@njit(cache=True, fastmath=_FAST, error_model="numpy")
+def _woodbury_rhs(g_ptr, g_idx, g_val, S, y, wv, u):  # pragma: no cover - compiled
+    # u = G^T y + S w, lane by lane.
+    r = S.shape[0]
+    for j in range(r):
+        acc = _ZERO8
+        for m in range(g_ptr[j], g_ptr[j + 1]):
+            acc = _fma8(acc, g_val[m], _load8(y, g_idx[m]))
+        for k in range(r):
+            acc = _fma8(acc, S[j, k], _load8(wv, k))
+        _put(u, j, acc)
+
+
+@njit(cache=True, error_model="numpy")
+def _mul8(a, b):  # pragma: no cover - compiled
+    # a b, lane by lane (IEEE order, as the per-case kernel).
+    return (
+        a[0] * b[0],
+        a[1] * b[1],
+        a[2] * b[2],
+        a[3] * b[3],
+        a[4] * b[4],
+        a[5] * b[5],
+        a[6] * b[6],
+        a[7] * b[7],
+    )
+
+
+@njit(cache=True, error_model="numpy")
+def _sub_mul8(a, b, c):  # pragma: no cover - compiled
+    # a - b c, lane by lane (IEEE order).
+    return (
+        a[0] - b[0] * c[0],
+        a[1] - b[1] * c[1],
+        a[2] - b[2] * c[2],
+        a[3] - b[3] * c[3],
+        a[4] - b[4] * c[4],
+        a[5] - b[5] * c[5],
+        a[6] - b[6] * c[6],
+        a[7] - b[7] * c[7],
+    )
+
+
+@njit(cache=True, error_model="numpy")
+def _inv8(a):  # pragma: no cover - compiled
+    # 1 / a, lane by lane.
+    return (
+        1.0 / a[0],
+        1.0 / a[1],
+        1.0 / a[2],
+        1.0 / a[3],
+        1.0 / a[4],
+        1.0 / a[5],
+        1.0 / a[6],
+        1.0 / a[7],
+    )
+
+
+@njit(cache=True, error_model="numpy")
+def _ldl_lanes(wood, d, u, wv, sd, z, A, dzb):  # pragma: no cover - compiled
+    # kernel._ldl_system, _sparse_ldl_solve and _ldl_correction lane by lane, the same operations:
+    # dzb = w - D^1/2 (I + D^1/2 S D^1/2)^-1 D^1/2 u, A (r * r, LANES) the work matrix (entry (i, j)
+    # in row i r + j). Each lane operation reads its operands (tuples) before it writes.
+    S, symmetric, order, ch_ptr, ch_rows, ch_sval, s_diag = wood
+    r = u.shape[0]
+    for k in range(r):
+        tk = order[k]
+        dk = _load8(d, tk)
+        uk = _load8(u, tk)
+        for l in range(LANES):
+            sq = np.sqrt(dk[l])
+            sd[k, l] = sq
+            z[k, l] = sq * uk[l]
+    for k in range(r):
+        dk = _load8(d, order[k])
+        sdk = _load8(sd, k)
+        for l in range(LANES):
+            A[k * r + k, l] = 1.0 + dk[l] * s_diag[k]
+        for m in range(ch_ptr[k], ch_ptr[k + 1]):
+            i = ch_rows[m]
+            sdi = _load8(sd, i)
+            sv = ch_sval[m]
+            for l in range(LANES):
+                A[i * r + k, l] = sdi[l] * sv * sdk[l]
+    for k in range(r):
+        lo = ch_ptr[k]
+        hi = ch_ptr[k + 1]
+        inv = _inv8(_load8(A, k * r + k))
+        _put(A, k * r + k, inv)
+        for m in range(lo, hi):
+            i = ch_rows[m]
+            lik = _mul8(_load8(A, i * r + k), inv)
+            for mm in range(lo, m + 1):
+                j = ch_rows[mm]
+                _put(A, i * r + j, _sub_mul8(_load8(A, i * r + j), lik, _load8(A, j * r + k)))
+        for m in range(lo, hi):
+            i = ch_rows[m]
+            _put(A, i * r + k, _mul8(_load8(A, i * r + k), inv))
+    for k in range(r):
+        zk = _load8(z, k)
+        for m in range(ch_ptr[k], ch_ptr[k + 1]):
+            i = ch_rows[m]
+            _put(z, i, _sub_mul8(_load8(z, i), _load8(A, i * r + k), zk))
+    for k in range(r - 1, -1, -1):
+        acc = _mul8(_load8(z, k), _load8(A, k * r + k))
+        for m in range(ch_ptr[k], ch_ptr[k + 1]):
+            i = ch_rows[m]
+            acc = _sub_mul8(acc, _load8(A, i * r + k), _load8(z, i))
+        _put(z, k, acc)
+    for k in range(r):
+        tk = order[k]
+        _put(dzb, tk, _sub_mul8(_load8(wv, tk), _load8(sd, k), _load8(z, k)))
+
+
+@njit(cache=True)
+def _lu_lanes(S, d, u, wv, A1, z1, dzb):  # pragma: no cover - compiled
+    # kernel._lu_system, _lu_solve and _lu_correction, one lane at a time (pivots differ per lane).
+    r = S.shape[0]
+    for l in range(LANES):
+        for j in range(r):
+            for k in range(r):
+                A1[j, k] = d[j, l] * S[j, k]
+            A1[j, j] += 1.0
+            z1[j] = d[j, l] * u[j, l]
+        _lu_solve(A1, z1, r)
+        for j in range(r):
+            dzb[j, l] = wv[j, l] - z1[j]
+
+
+@njit(cache=True, error_model="numpy")
+def _record_lanes(idx, c0, x, v, a, kk, ee, eed, cl, gmat, rec):  # pragma: no cover - compiled
+    # kernel._record for the lanes of the group (cases c0 ..), record row idx.
+    rec_dofs, rec_x, rec_v, rec_a, rec_terms = rec
+    g_ptr, g_idx, g_val = gmat
+    for l in range(LANES):
+        ic = c0 + l
+        for m in range(rec_dofs.shape[0]):
+            dof = rec_dofs[m]
+            rec_x[ic, idx, m] = x[dof, l]
+            rec_v[ic, idx, m] = v[dof, l]
+            rec_a[ic, idx, m] = a[dof, l]
+        for j in range(kk.shape[0]):
+            dl = 0.0
+            dd = 0.0
+            for mm in range(g_ptr[j], g_ptr[j + 1]):
+                dl += g_val[mm] * x[g_idx[mm], l]
+                dd += g_val[mm] * v[g_idx[mm], l]
+            dl += ee[j, l]
+            dd += eed[j, l]
+            rec_terms[ic, 0, idx, j] = dl
+            rec_terms[ic, 1, idx, j] = dd
+            rec_terms[ic, 2, idx, j] = kk[j, l]
+            rec_terms[ic, 3, idx, j] = kk[j, l] * dl + cl[j, l] * dd
+
+
+@njit(cache=True, fastmath=_FAST, error_model="numpy")
+def _newmark_a(a0, a2, a3, xn, xo, vo, ao):  # pragma: no cover - compiled
+    # a_{n+1} = a0 (x_{n+1} - x_n) - a2 v_n - a3 a_n, lane by lane.
+    return (
+        a0 * (xn[0] - xo[0]) - a2 * vo[0] - a3 * ao[0],
+        a0 * (xn[1] - xo[1]) - a2 * vo[1] - a3 * ao[1],
+        a0 * (xn[2] - xo[2]) - a2 * vo[2] - a3 * ao[2],
+        a0 * (xn[3] - xo[3]) - a2 * vo[3] - a3 * ao[3],
+        a0 * (xn[4] - xo[4]) - a2 * vo[4] - a3 * ao[4],
+        a0 * (xn[5] - xo[5]) - a2 * vo[5] - a3 * ao[5],
+        a0 * (xn[6] - xo[6]) - a2 * vo[6] - a3 * ao[6],
+        a0 * (xn[7] - xo[7]) - a2 * vo[7] - a3 * ao[7],
+    )
+
+
+@njit(cache=True, fastmath=_FAST, error_model="numpy")
+def _lin3(c1, p, c2, q, c3, w):  # pragma: no cover - compiled
+    # c1 p + c2 q + c3 w, lane by lane.
+    return (
+        c1 * p[0] + c2 * q[0] + c3 * w[0],
+        c1 * p[1] + c2 * q[1] + c3 * w[1],
+        c1 * p[2] + c2 * q[2] + c3 * w[2],
+        c1 * p[3] + c2 * q[3] + c3 * w[3],
+        c1 * p[4] + c2 * q[4] + c3 * w[4],
+        c1 * p[5] + c2 * q[5] + c3 * w[5],
+        c1 * p[6] + c2 * q[6] + c3 * w[6],
+        c1 * p[7] + c2 * q[7] + c3 * w[7],
+    )
+
+
+@njit(cache=True, fastmath=_FAST, error_model="numpy")
+def _add_scaled(p, c, q):  # pragma: no cover - compiled
+    # p + c q, lane by lane.
+    return (
+        p[0] + c * q[0],
+        p[1] + c * q[1],
+        p[2] + c * q[2],
+        p[3] + c * q[3],
+        p[4] + c * q[4],
+        p[5] + c * q[5],
+        p[6] + c * q[6],
+        p[7] + c * q[7],
+    )
+
+
+@njit(cache=True, fastmath=_FAST, error_model="numpy")
+def _load_term(c, g, k, e, ed):  # pragma: no cover - compiled
+    # c g - (k e + c edot), lane by lane.
+    return (
+        c[0] * g[0] - (k[0] * e[0] + c[0] * ed[0]),
+        c[1] * g[1] - (k[1] * e[1] + c[1] * ed[1]),
+        c[2] * g[2] - (k[2] * e[2] + c[2] * ed[2]),
+        c[3] * g[3] - (k[3] * e[3] + c[3] * ed[3]),
+        c[4] * g[4] - (k[4] * e[4] + c[4] * ed[4]),
+        c[5] * g[5] - (k[5] * e[5] + c[5] * ed[5]),
+        c[6] * g[6] - (k[6] * e[6] + c[6] * ed[6]),
+        c[7] * g[7] - (k[7] * e[7] + c[7] * ed[7]),
+    )
+
+
+@njit(cache=True, fastmath=_FAST, error_model="numpy")
+def _update_lanes(nc, dt, gamma, lam, mu, fA, y, x, v, a, q, sv, base):  # pragma: no cover
+    # The Newmark update (x = y) and q, sv, base for the next step (kernel._advance, _load_vectors).
+    # Everything is read (tuples) before anything is written, and each array is written in one
+    # piece, so that the lanes vectorise.
+    a0, a1, a2, a3, a4, a5 = nc
+    dtg = dt * gamma
+    dt1g = dt * (1.0 - gamma)
+    for i in range(x.shape[0]):
+        xn, xo, vo, ao = _load8(y, i), _load8(x, i), _load8(v, i), _load8(a, i)
+        an = _newmark_a(a0, a2, a3, xn, xo, vo, ao)
+        vn = _lin3(1.0, vo, dt1g, ao, dtg, an)
+        qn = _lin3(a1, xn, a4, vn, a5, an)
+        _put(x, i, xn)
+        _put(v, i, vn)
+        _put(a, i, an)
+        _put(q, i, qn)
+        _put(sv, i, _add_scaled(_lin3(a0, xn, a2, vn, a3, an), mu[i], qn))
+        _put(base, i, _add_scaled(_load8(fA, i), lam[i], qn))
+
+
+@njit(cache=True, error_model="numpy")
+def _load_vectors_lanes(nc, lam, mu, fA, x, v, a, q, sv, base):  # pragma: no cover - compiled
+    a0, a1, a2, a3, a4, a5 = nc
+    for i in range(x.shape[0]):
+        for l in range(LANES):
+            qi = a1 * x[i, l] + a4 * v[i, l] + a5 * a[i, l]
+            q[i, l] = qi
+            sv[i, l] = a0 * x[i, l] + a2 * v[i, l] + a3 * a[i, l] + mu[i] * qi
+            base[i, l] = fA[i, l] + lam[i] * qi
+
+
+@njit(cache=True, error_model="numpy")
+def _gather(src, c0, out):  # pragma: no cover - compiled
+    # out[i, l] = src[c0 + l, i]: a per-case array of the group in lanes.
+    for i in range(out.shape[0]):
+        for l in range(LANES):
+            out[i, l] = src[c0 + l, i]
+
+
+@njit(cache=True, error_model="numpy")
+def _scatter(src, c0, out):  # pragma: no cover - compiled
+    for i in range(src.shape[0]):
+        for l in range(LANES):
+            out[c0 + l, i] = src[i, l]
+
+
