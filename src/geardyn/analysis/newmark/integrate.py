@@ -212,11 +212,13 @@ def integrate_batch(
     cases run in parallel over numba threads (``numba.set_num_threads`` or ``NUMBA_NUM_THREADS``).
     Each case gives the same result as :func:`integrate` on it alone.
 
-    With linear terms (no contact law) the cases run in SIMD lanes (:mod:`.lanes`): groups of
-    :data:`~.lanes_ops.LANES` cases side by side, every inner loop of the step vectorised across them,
-    the groups in parallel (the last group padded by repeating a case, its copies dropped). Per case
-    the arithmetic is the same up to the order of the sums in the block mat-vecs: the results agree
-    with :func:`integrate` to roundoff (about 1e-14 relative) instead of bit for bit.
+    With linear terms (no contact law) and enough cases, the cases run in SIMD lanes
+    (:mod:`.lanes`): groups of :data:`~.lanes_ops.LANES` (8) cases side by side, every inner loop of
+    the step vectorised across them, the groups in parallel (the last group padded by repeating a
+    case, its copies dropped). Per case the arithmetic is that of :func:`integrate` up to the order of
+    the sums in the block mat-vecs and fused multiply-adds: the results agree to roundoff (a few
+    1e-12 relative, well inside the fast integrator's own agreement with the reference) instead of
+    bit for bit.
 
     Parameters
     ----------
@@ -233,9 +235,10 @@ def integrate_batch(
         As in :func:`integrate` (shared by all cases); a streamed chunk's arrays have a leading case
         axis.
     lanes : bool, optional
-        ``None`` (default): the lanes kernel when the terms are linear and there are at least
-        ``LANES`` (4) cases, the per-case kernel otherwise; ``True`` forces the lanes (a ValueError
-        with contact laws), ``False`` the per-case kernel.
+        ``None`` (default): the lanes kernel when the terms are linear and it is expected to be the
+        faster on the numba threads (:func:`.lanes_driver.use_lanes`: e.g. 16 or more cases on 2
+        threads), the per-case kernel otherwise; ``True`` forces the lanes (a ValueError with contact
+        laws), ``False`` the per-case kernel.
 
     Returns
     -------

@@ -15,13 +15,28 @@ from .lanes import LANES, _advance_lanes
 from .scheme import RecordChunk, RecordSink
 from .system import LowRankSystem
 
+#: Measured speed of one lane group per case-step, relative to the per-case kernel on one core (DDS
+#: preset, `geardyn bench --sweep`: about 1.35-1.5); used only to choose between the two kernels.
+LANE_SPEEDUP = 1.4
+
 
 def use_lanes(lanes: bool | None, base: LowRankSystem, n_cases: int) -> bool:
-    """Whether a batch runs in lanes: ``lanes=None`` (automatic) when the terms are linear (no contact
-    law) and there are at least :data:`LANES` cases; ``True`` forces it (not with contact laws),
-    ``False`` keeps the per-case kernel."""
+    """Whether a batch runs in lanes.
+
+    ``lanes=None`` (automatic): when the terms are linear (no contact law) and the lanes are expected
+    to finish first on the ``T = numba.get_num_threads()`` threads: with ``G = ceil(n / LANES)``
+    groups (the last padded) against one case per thread iteration,
+    ``ceil(G / T) LANES / LANE_SPEEDUP < ceil(n / T)``. Thus 16 or more cases on 2 threads use the
+    lanes, 8 do not (one group would leave a thread idle). ``True`` forces the lanes (not with
+    contact laws), ``False`` the per-case kernel.
+    """
     if lanes is None:
-        return not base.has_contact and n_cases >= LANES
+        if base.has_contact:
+            return False
+        threads = numba.get_num_threads()
+        groups = -(-n_cases // LANES)
+        per_case = -(-n_cases // threads)
+        return -(-groups // threads) * LANES / LANE_SPEEDUP < per_case
     if not isinstance(lanes, bool | np.bool_):
         raise ValueError(f"lanes must be None, True or False, got {lanes!r}")
     if lanes and base.has_contact:

@@ -375,35 +375,39 @@ def _load_term(c, g, k, e, ed):  # pragma: no cover - compiled
 
 
 @njit(cache=True, fastmath=_FAST, error_model="numpy")
-def _update_lanes(nc, dt, gamma, lam, mu, fA, y, x, v, a, q, sv, base):  # pragma: no cover
-    # The Newmark update (x = y) and q, sv, base for the next step (kernel._advance, _load_vectors).
-    # Everything is read (tuples) before anything is written, and each array is written in one
-    # piece, so that the lanes vectorise.
+def _load_row(i, nc, lam_i, mu_i, fA, xn, vn, an, q, sv, base):  # pragma: no cover - compiled
+    # kernel._load_vectors at DOF i: q = a1 x + a4 v + a5 a, sv = a0 x + a2 v + a3 a + mu q,
+    # base = A0^-1 F0 + lam q, from the tuples xn, vn, an (the same code at a chunk's start as in the
+    # steps, so that a run cut in chunks is bit for bit the same).
     a0, a1, a2, a3, a4, a5 = nc
+    qn = _lin3(a1, xn, a4, vn, a5, an)
+    _put(q, i, qn)
+    _put(sv, i, _add_scaled(_lin3(a0, xn, a2, vn, a3, an), mu_i, qn))
+    _put(base, i, _add_scaled(_load8(fA, i), lam_i, qn))
+
+
+@njit(cache=True, fastmath=_FAST, error_model="numpy")
+def _update_lanes(nc, dt, gamma, lam, mu, fA, y, x, v, a, q, sv, base):  # pragma: no cover
+    # The Newmark update (x = y) and q, sv, base for the next step (kernel._advance). Everything is
+    # read (tuples) before anything is written, and each array is written in one piece, so that the
+    # lanes vectorise.
+    a0, a2, a3 = nc[0], nc[2], nc[3]
     dtg = dt * gamma
     dt1g = dt * (1.0 - gamma)
     for i in range(x.shape[0]):
         xn, xo, vo, ao = _load8(y, i), _load8(x, i), _load8(v, i), _load8(a, i)
         an = _newmark_a(a0, a2, a3, xn, xo, vo, ao)
         vn = _lin3(1.0, vo, dt1g, ao, dtg, an)
-        qn = _lin3(a1, xn, a4, vn, a5, an)
         _put(x, i, xn)
         _put(v, i, vn)
         _put(a, i, an)
-        _put(q, i, qn)
-        _put(sv, i, _add_scaled(_lin3(a0, xn, a2, vn, a3, an), mu[i], qn))
-        _put(base, i, _add_scaled(_load8(fA, i), lam[i], qn))
+        _load_row(i, nc, lam[i], mu[i], fA, xn, vn, an, q, sv, base)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, fastmath=_FAST, error_model="numpy")
 def _load_vectors_lanes(nc, lam, mu, fA, x, v, a, q, sv, base):  # pragma: no cover - compiled
-    a0, a1, a2, a3, a4, a5 = nc
     for i in range(x.shape[0]):
-        for l in range(LANES):
-            qi = a1 * x[i, l] + a4 * v[i, l] + a5 * a[i, l]
-            q[i, l] = qi
-            sv[i, l] = a0 * x[i, l] + a2 * v[i, l] + a3 * a[i, l] + mu[i] * qi
-            base[i, l] = fA[i, l] + lam[i] * qi
+        _load_row(i, nc, lam[i], mu[i], fA, _load8(x, i), _load8(v, i), _load8(a, i), q, sv, base)
 
 
 @njit(cache=True, error_model="numpy")
