@@ -43,6 +43,8 @@ def test_rows_cover_both_dof_models_and_both_refinements(quick):
         assert set(r["steps_per_s"]) == set(quick["paths"])
         assert r["auto_path"] in quick["paths"]
         assert r["best_path"] == max(r["steps_per_s"], key=r["steps_per_s"].get)
+        assert r["auto_is_best"] == (r["auto_path"] == r["best_path"])
+    assert quick["auto_picks_best"] == sum(r["auto_is_best"] for r in quick["rows"])
 
 
 def test_every_path_agrees_with_the_reference_on_every_row(quick):
@@ -59,7 +61,7 @@ def test_every_path_agrees_with_the_reference_on_every_row(quick):
 
 def test_derived_figures_are_computed(quick):
     assert math.isfinite(quick["growth_exponent"])
-    for value in [*quick["growth_exponent_by_path"].values(),
+    for value in [quick["growth_exponent_auto"], *quick["growth_exponent_by_path"].values(),
                   *quick["growth_exponent_by_dof_model"].values()]:
         assert math.isfinite(value)
     preset = next(r for r in quick["rows"] if (r["dof_model"], r["refinement"]) == ("thesis", 1))
@@ -81,7 +83,7 @@ def test_derived_figures_are_computed(quick):
 def _row(dm: str, k: int, n: int, rates: dict) -> dict:
     return {
         "dof_model": dm, "refinement": k, "n_dofs": n, "steps_per_s": rates, "best_path":
-        max(rates, key=rates.get), "max_relative_difference": dict.fromkeys(rates, 1e-12),
+        max(rates, key=rates.get), "auto_path": "block", "max_relative_difference": dict.fromkeys(rates, 1e-12),
         "max_relative_difference_force": dict.fromkeys(rates, 1e-11),
     }
 
@@ -99,6 +101,8 @@ def test_growth_exponent_is_the_slope_of_the_cost_per_step():
     assert d["growth_exponent_by_path"]["block"] == pytest.approx(2.0, abs=1e-12)
     assert d["growth_exponent_by_path"]["modal"] == pytest.approx(1.2, abs=1e-12)
     assert d["growth_exponent"] == pytest.approx(1.2, abs=1e-12)
+    assert d["growth_exponent_auto"] == pytest.approx(2.0, abs=1e-12)  # auto took block here
+    assert d["auto_picks_best"] == 0
     assert d["batch_per_core_ratio"] == pytest.approx(1.5)
     assert d["targets"]["growth_exponent"]["met"] and d["targets"]["batch_per_core_ratio"]["met"]
 

@@ -205,6 +205,7 @@ def measure_row(model, refinement: int, *, settle_steps: int, timing: dict, wind
         "best_path": best,
         "auto_path": auto,
         "auto_reason": reason,
+        "auto_is_best": auto == best,
         "max_relative_difference": diffs,
         "max_relative_difference_force": force_diffs,
         "reference_steps": int(n_ref),
@@ -277,6 +278,10 @@ def derived(rows: list[dict], batch: dict) -> dict:
         "growth_exponent_by_path": {
             p: _slope(rows, lambda r, p=p: 1.0 / r["steps_per_s"][p]) for p in paths
         },
+        "growth_exponent_auto": _slope(
+            rows, lambda r: 1.0 / r["steps_per_s"].get(r["auto_path"], r["steps_per_s"]["block"])
+        ),
+        "auto_picks_best": sum(r["auto_path"] == r["best_path"] for r in rows),
         "growth_exponent_by_dof_model": {
             m: _slope([r for r in rows if r["dof_model"] == m], best)
             for m in dict.fromkeys(r["dof_model"] for r in rows)

@@ -55,6 +55,10 @@ def _num(v) -> str:
     return f"{v:,.0f}"
 
 
+def _exp(v) -> str:
+    return "-" if v is None else f"{v:.2f}"
+
+
 def sizes_text(d: dict) -> str:
     """The table of the rows and the targets."""
     paths = d["paths"]
@@ -80,8 +84,9 @@ def sizes_text(d: dict) -> str:
         f"(~{d['target_s']:g} s each); agreement with the plain reference from the state "
         f"{d['settle_steps']} steps into the response, window as stated",
         table(rows, header),
-        note + f"growth exponent (time per step ~ n^p, n <= 1200): best {d['growth_exponent']:.2f}"
-        f" ({exps})",
+        note + f"growth exponent (time per step ~ n^p, n <= 1200): best {_exp(d['growth_exponent'])}"
+        f" ({exps}; auto's path {_exp(d['growth_exponent_auto'])}); auto picked the faster path "
+        f"on {d['auto_picks_best']} of {len(d['rows'])} models",
         f"batched: {_num(d['batch_steps_per_s'])} steps/s on {d['batch_threads']} threads over "
         f"{d['batch_cases']} cases; single {_num(d['single_steps_per_s'])} steps/s; "
         f"peak RSS {d['peak_rss_mb']:.0f} MB; {d['wall_s']:.0f} s; {d['date_utc']}, load average "
