@@ -95,7 +95,7 @@ def test_growth_exponent_is_the_slope_of_the_cost_per_step():
         _row("full", k, n, {"block": 1 / (1e-8 * n**2), "modal": 1 / (1e-7 * n**1.2)})
         for k, n in ((1, 100), (2, 200), (4, 400), (8, 800))
     ]
-    rows.append(_row("full", 16, 2000, {"block": 1.0, "modal": 1.0}))
+    rows.append(_row("full", 16, 2000, {"block": 1.0, "modal": 2.0}))
     batch = {"single": {"block": 1e6, "modal": 5e5}, "batch": {"block": 3e6}, "threads": 2}
     d = derived(rows, batch)
     assert d["growth_exponent_by_path"]["block"] == pytest.approx(2.0, abs=1e-12)
