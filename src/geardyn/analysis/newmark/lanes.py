@@ -26,7 +26,6 @@ from .lanes_ops import (
     LANES,
     _axpy_lanes,
     _gather,
-    _gemv_lanes,
     _ldl_lanes,
     _load_vectors_lanes,
     _low_rank_lanes,
@@ -36,6 +35,7 @@ from .lanes_ops import (
     _terms_lanes,
     _update_lanes,
     _woodbury_rhs,
+    _y0_lanes,
 )
 
 __all__ = ["LANES", "_advance_lanes"]
@@ -52,7 +52,13 @@ def _advance_group(
     g_ptr, g_idx, g_val = gmat
     S, symmetric = wood[0], wood[1]
     c, k_tab, k_freq, k_phase, e_tab, ed_tab, e_freq, e_phase, fA_all = cases
-    tables = (k_tab, k_freq, k_phase, e_tab, ed_tab, e_freq, e_phase)
+    lane_terms = np.empty((4, c.shape[1], LANES))  # frequencies and phases in lanes
+    kf, kp, ef, ep = lane_terms[0], lane_terms[1], lane_terms[2], lane_terms[3]
+    _gather(k_freq, c0, kf)
+    _gather(k_phase, c0, kp)
+    _gather(e_freq, c0, ef)
+    _gather(e_phase, c0, ep)
+    tables = (k_tab, e_tab, ed_tab, kf, kp, ef, ep)
     nc = (coef[0], coef[1], coef[2], coef[3], coef[4], coef[5])
     a1 = coef[1]
     n = state[0].shape[1]
@@ -77,9 +83,7 @@ def _advance_group(
     for s in range(s_begin, s_end):
         _terms_lanes(t0 + (s + 1) * dt, c0, tables, kk, ee, eed)
         nonnegative = _low_rank_lanes(a1, cl, g_ptr, g_idx, g_val, q, kk, ee, eed, wv, d)
-        y[:] = base
-        _gemv_lanes(PM, pm_ptr, blk_ptr, sv, y)
-        _gemv_lanes(PC, pc_ptr, blk_ptr, q, y)
+        _y0_lanes(PM, pm_ptr, PC, pc_ptr, blk_ptr, sv, q, base, y)
         _woodbury_rhs(g_ptr, g_idx, g_val, S, y, wv, u)
         if symmetric and nonnegative:
             _ldl_lanes(wood, d, u, wv, sd, z, A, dzb)

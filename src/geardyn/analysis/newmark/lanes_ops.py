@@ -37,6 +37,20 @@ def _fma8(acc, b, v):  # pragma: no cover - compiled
     )
 
 
+@njit(cache=True, error_model="numpy")
+def _add8(a, b):  # pragma: no cover - compiled
+    return (
+        a[0] + b[0],
+        a[1] + b[1],
+        a[2] + b[2],
+        a[3] + b[3],
+        a[4] + b[4],
+        a[5] + b[5],
+        a[6] + b[6],
+        a[7] + b[7],
+    )
+
+
 @njit(cache=True, fastmath=_FAST)
 def _add_to(arr, i, acc):  # pragma: no cover - compiled
     # arr[i, :] += acc.
@@ -56,36 +70,92 @@ def _put(arr, i, acc):  # pragma: no cover - compiled
     for l in range(LANES):
         arr[i, l] = acc[l]
 
+
 @njit(cache=True, error_model="numpy")
-def _interp3(table, ic, j, n_samples, freq_hz, phase, t):  # pragma: no cover - compiled
-    # kernel._interp on table[ic]: the same operations in the same order.
+def _pos1(freq_hz, phase, t, n_samples):  # pragma: no cover - compiled
+    # kernel._interp's position in the table: the weight and the two samples, the same operations.
     s = freq_hz * t + phase
     s = s - np.floor(s)
     pos = s * n_samples
     fl = np.floor(pos)
-    w = pos - fl
     i0 = int(fl)
     if i0 >= n_samples:
         i0 -= n_samples
     i1 = i0 + 1
     if i1 >= n_samples:
         i1 -= n_samples
-    v0 = table[ic, j, i0]
-    return v0 + w * (table[ic, j, i1] - v0)
+    return pos - fl, i0, i1
+
+
+@njit(cache=True, error_model="numpy")
+def _pos8(f, p, t, n_samples):  # pragma: no cover - compiled
+    # _pos1 of the eight lanes: (weights, first samples, second samples), each a tuple.
+    p0, p1, p2, p3, p4, p5, p6, p7 = (
+        _pos1(f[0], p[0], t, n_samples),
+        _pos1(f[1], p[1], t, n_samples),
+        _pos1(f[2], p[2], t, n_samples),
+        _pos1(f[3], p[3], t, n_samples),
+        _pos1(f[4], p[4], t, n_samples),
+        _pos1(f[5], p[5], t, n_samples),
+        _pos1(f[6], p[6], t, n_samples),
+        _pos1(f[7], p[7], t, n_samples),
+    )
+    return (
+        (p0[0], p1[0], p2[0], p3[0], p4[0], p5[0], p6[0], p7[0]),
+        (p0[1], p1[1], p2[1], p3[1], p4[1], p5[1], p6[1], p7[1]),
+        (p0[2], p1[2], p2[2], p3[2], p4[2], p5[2], p6[2], p7[2]),
+    )
+
+
+@njit(cache=True, error_model="numpy")
+def _lerp8(table, c0, j, pos):  # pragma: no cover - compiled
+    # kernel._interp of row j of the tables of the cases c0 .. c0 + 7 at the positions pos (_pos8).
+    w, i0, i1 = pos
+    v0 = (
+        table[c0 + 0, j, i0[0]],
+        table[c0 + 1, j, i0[1]],
+        table[c0 + 2, j, i0[2]],
+        table[c0 + 3, j, i0[3]],
+        table[c0 + 4, j, i0[4]],
+        table[c0 + 5, j, i0[5]],
+        table[c0 + 6, j, i0[6]],
+        table[c0 + 7, j, i0[7]],
+    )
+    v1 = (
+        table[c0 + 0, j, i1[0]],
+        table[c0 + 1, j, i1[1]],
+        table[c0 + 2, j, i1[2]],
+        table[c0 + 3, j, i1[3]],
+        table[c0 + 4, j, i1[4]],
+        table[c0 + 5, j, i1[5]],
+        table[c0 + 6, j, i1[6]],
+        table[c0 + 7, j, i1[7]],
+    )
+    return (
+        v0[0] + w[0] * (v1[0] - v0[0]),
+        v0[1] + w[1] * (v1[1] - v0[1]),
+        v0[2] + w[2] * (v1[2] - v0[2]),
+        v0[3] + w[3] * (v1[3] - v0[3]),
+        v0[4] + w[4] * (v1[4] - v0[4]),
+        v0[5] + w[5] * (v1[5] - v0[5]),
+        v0[6] + w[6] * (v1[6] - v0[6]),
+        v0[7] + w[7] * (v1[7] - v0[7]),
+    )
 
 
 @njit(cache=True, error_model="numpy")
 def _terms_lanes(t, c0, tables, kk, ee, eed):  # pragma: no cover - compiled
-    # kk, ee, eed (r, LANES) = k(t), e(t), edot(t) of the cases c0 .. c0 + LANES - 1.
-    k_tab, k_freq, k_phase, e_tab, ed_tab, e_freq, e_phase = tables
+    # kk, ee, eed (r, LANES) = k(t), e(t), edot(t) of the cases c0 .. c0 + LANES - 1; tables =
+    # (k_tab, e_tab, ed_tab, kf, kp, ef, ep), the frequencies and phases in lanes (r, LANES). The
+    # position in the error tables is computed once for e and edot (the same arithmetic).
+    k_tab, e_tab, ed_tab, kf, kp, ef, ep = tables
     n_k = k_tab.shape[2]
     n_e = e_tab.shape[2]
     for j in range(kk.shape[0]):
-        for l in range(LANES):
-            ic = c0 + l
-            kk[j, l] = _interp3(k_tab, ic, j, n_k, k_freq[ic, j], k_phase[ic, j], t)
-            ee[j, l] = _interp3(e_tab, ic, j, n_e, e_freq[ic, j], e_phase[ic, j], t)
-            eed[j, l] = _interp3(ed_tab, ic, j, n_e, e_freq[ic, j], e_phase[ic, j], t)
+        _put(kk, j, _lerp8(k_tab, c0, j, _pos8(_load8(kf, j), _load8(kp, j), t, n_k)))
+        pos_e = _pos8(_load8(ef, j), _load8(ep, j), t, n_e)
+        _put(ee, j, _lerp8(e_tab, c0, j, pos_e))
+        _put(eed, j, _lerp8(ed_tab, c0, j, pos_e))
 
 
 @njit(cache=True, fastmath=_FAST, error_model="numpy")
@@ -107,39 +177,80 @@ def _low_rank_lanes(a1, cl, g_ptr, g_idx, g_val, q, kk, ee, eed, wv, d):  # prag
 
 
 @njit(cache=True, fastmath=_FAST, error_model="numpy")
-def _gemv_lanes(B, ptr, blk_ptr, vec, out):  # pragma: no cover - compiled
-    # out_b += B_b vec_b on every block b with ptr[b] >= 0 (B_b row-major at B[ptr[b]:]), for the
-    # LANES lanes of the (n, LANES) arrays; four rows at a time (eight independent vector
-    # accumulators), the loads of vec shared by the rows.
+def _gemv_block(Ms, vs, bs, ys, nb):  # pragma: no cover - compiled
+    # ys = bs + Ms vs for one block (Ms nb x nb row-major), LANES lanes; four rows at a time (eight
+    # independent vector accumulators), the loads of vs shared by the rows. The slices are taken
+    # first, so that the inner indices are the loop counter (no wrap-around arithmetic there).
+    m = 0
+    while m + 4 <= nb:
+        M0, M1 = Ms[m * nb : (m + 1) * nb], Ms[(m + 1) * nb : (m + 2) * nb]
+        M2, M3 = Ms[(m + 2) * nb : (m + 3) * nb], Ms[(m + 3) * nb : (m + 4) * nb]
+        acc0 = acc1 = acc2 = acc3 = _ZERO8
+        for j in range(nb):
+            vj = _load8(vs, j)
+            acc0 = _fma8(acc0, M0[j], vj)
+            acc1 = _fma8(acc1, M1[j], vj)
+            acc2 = _fma8(acc2, M2[j], vj)
+            acc3 = _fma8(acc3, M3[j], vj)
+        _put(ys, m, _add8(_load8(bs, m), acc0))
+        _put(ys, m + 1, _add8(_load8(bs, m + 1), acc1))
+        _put(ys, m + 2, _add8(_load8(bs, m + 2), acc2))
+        _put(ys, m + 3, _add8(_load8(bs, m + 3), acc3))
+        m += 4
+    while m < nb:
+        M0 = Ms[m * nb : (m + 1) * nb]
+        acc0 = _ZERO8
+        for j in range(nb):
+            acc0 = _fma8(acc0, M0[j], _load8(vs, j))
+        _put(ys, m, _add8(_load8(bs, m), acc0))
+        m += 1
+
+
+@njit(cache=True, fastmath=_FAST, error_model="numpy")
+def _gemv2_block(Ms, vs, Cs, ws, bs, ys, nb):  # pragma: no cover - compiled
+    # ys = bs + Ms vs + Cs ws for one block, the two products in the same accumulators.
+    m = 0
+    while m + 4 <= nb:
+        M0, M1 = Ms[m * nb : (m + 1) * nb], Ms[(m + 1) * nb : (m + 2) * nb]
+        M2, M3 = Ms[(m + 2) * nb : (m + 3) * nb], Ms[(m + 3) * nb : (m + 4) * nb]
+        C0, C1 = Cs[m * nb : (m + 1) * nb], Cs[(m + 1) * nb : (m + 2) * nb]
+        C2, C3 = Cs[(m + 2) * nb : (m + 3) * nb], Cs[(m + 3) * nb : (m + 4) * nb]
+        acc0 = acc1 = acc2 = acc3 = _ZERO8
+        for j in range(nb):
+            vj = _load8(vs, j)
+            wj = _load8(ws, j)
+            acc0 = _fma8(_fma8(acc0, M0[j], vj), C0[j], wj)
+            acc1 = _fma8(_fma8(acc1, M1[j], vj), C1[j], wj)
+            acc2 = _fma8(_fma8(acc2, M2[j], vj), C2[j], wj)
+            acc3 = _fma8(_fma8(acc3, M3[j], vj), C3[j], wj)
+        _put(ys, m, _add8(_load8(bs, m), acc0))
+        _put(ys, m + 1, _add8(_load8(bs, m + 1), acc1))
+        _put(ys, m + 2, _add8(_load8(bs, m + 2), acc2))
+        _put(ys, m + 3, _add8(_load8(bs, m + 3), acc3))
+        m += 4
+    while m < nb:
+        M0, C0 = Ms[m * nb : (m + 1) * nb], Cs[m * nb : (m + 1) * nb]
+        acc0 = _ZERO8
+        for j in range(nb):
+            acc0 = _fma8(_fma8(acc0, M0[j], _load8(vs, j)), C0[j], _load8(ws, j))
+        _put(ys, m, _add8(_load8(bs, m), acc0))
+        m += 1
+
+
+@njit(cache=True, error_model="numpy")
+def _y0_lanes(PM, pm_ptr, PC, pc_ptr, blk_ptr, sv, q, base, y):  # pragma: no cover - compiled
+    # y0 = base + (A0^-1 M) sv + (A0^-1 C0) q, block by block (the second product only where the
+    # block's damping is not Rayleigh-like, pc_ptr[b] >= 0).
     for b in range(blk_ptr.shape[0] - 1):
-        off = ptr[b]
-        if off < 0:
-            continue
         i0 = blk_ptr[b]
         nb = blk_ptr[b + 1] - i0
-        Bs = B[off : off + nb * nb]
-        m = 0
-        while m + 4 <= nb:
-            r0 = m * nb
-            acc0 = acc1 = acc2 = acc3 = _ZERO8
-            for j in range(nb):
-                vj = _load8(vec, i0 + j)
-                acc0 = _fma8(acc0, Bs[r0 + j], vj)
-                acc1 = _fma8(acc1, Bs[r0 + nb + j], vj)
-                acc2 = _fma8(acc2, Bs[r0 + 2 * nb + j], vj)
-                acc3 = _fma8(acc3, Bs[r0 + 3 * nb + j], vj)
-            _add_to(out, i0 + m, acc0)
-            _add_to(out, i0 + m + 1, acc1)
-            _add_to(out, i0 + m + 2, acc2)
-            _add_to(out, i0 + m + 3, acc3)
-            m += 4
-        while m < nb:
-            r0 = m * nb
-            acc0 = _ZERO8
-            for j in range(nb):
-                acc0 = _fma8(acc0, Bs[r0 + j], _load8(vec, i0 + j))
-            _add_to(out, i0 + m, acc0)
-            m += 1
+        Ms = PM[pm_ptr[b] : pm_ptr[b] + nb * nb]
+        if pc_ptr[b] < 0:
+            _gemv_block(Ms, sv[i0 : i0 + nb], base[i0 : i0 + nb], y[i0 : i0 + nb], nb)
+        else:
+            Cs = PC[pc_ptr[b] : pc_ptr[b] + nb * nb]
+            vs, ws = sv[i0 : i0 + nb], q[i0 : i0 + nb]
+            _gemv2_block(Ms, vs, Cs, ws, base[i0 : i0 + nb], y[i0 : i0 + nb], nb)
 
 
 @njit(cache=True, fastmath=_FAST, error_model="numpy")
@@ -151,12 +262,14 @@ def _axpy_lanes(BT, ptr, blk_ptr, wt_ptr, wt_idx, vec, out):  # pragma: no cover
         nt = wt_ptr[b + 1] - t_lo
         i0 = blk_ptr[b]
         nb = blk_ptr[b + 1] - i0
-        c0 = ptr[b]
+        Ws = BT[ptr[b] : ptr[b] + nt * nb]
+        terms = wt_idx[t_lo : t_lo + nt]
+        os = out[i0 : i0 + nb]
         for m in range(nb):
             acc = _ZERO8
             for tl in range(nt):
-                acc = _fma8(acc, BT[c0 + tl * nb + m], _load8(vec, wt_idx[t_lo + tl]))
-            _add_to(out, i0 + m, acc)
+                acc = _fma8(acc, Ws[tl * nb + m], _load8(vec, terms[tl]))
+            _add_to(os, m, acc)
 
 
 @njit(cache=True, fastmath=_FAST, error_model="numpy")
@@ -423,5 +536,3 @@ def _scatter(src, c0, out):  # pragma: no cover - compiled
     for i in range(src.shape[0]):
         for l in range(LANES):
             out[c0 + l, i] = src[i, l]
-
-
