@@ -4,6 +4,7 @@ and to the plain reference, the padding of the last group, records at record_eve
 
 from __future__ import annotations
 
+import importlib
 from dataclasses import replace
 
 import numba
@@ -132,3 +133,37 @@ def test_lanes_choice_and_validation() -> None:
     cases = cases_of(base, 2)
     for case, res in zip(cases, integrate_batch(cases, lanes=False, **RUN), strict=True):
         np.testing.assert_array_equal(res.x, integrate(case, **RUN).x)
+
+
+def test_sweep_through_the_lanes_equals_the_per_case_kernel(dds_model, monkeypatch) -> None:
+    # the sweep engine streams every batch into its recorder (the sink path); its statistics are the
+    # same (to roundoff) whether integrate_batch picks the lanes or the per-case kernel
+    from geardyn.analysis.newmark import lanes_driver
+    from geardyn.analysis.sweep import SweepDefinition, run_sweep
+
+    d = SweepDefinition(
+        speeds_rpm=tuple(np.linspace(800.0, 1200.0, 10)), duration_s=0.02, settle_s=0.01
+    )
+    chosen = []
+    real = lanes_driver.use_lanes
+
+    def spy(lanes, base, n_cases):
+        chosen.append(real(lanes, base, n_cases))
+        return chosen[-1]
+
+    monkeypatch.setattr(lanes_driver, "LANE_SPEEDUP", 1e9)  # always the lanes
+    monkeypatch.setattr(
+        importlib.import_module("geardyn.analysis.newmark.integrate"), "use_lanes", spy
+    )
+    in_lanes = run_sweep(dds_model, d).dataset
+    assert chosen and all(chosen)
+    monkeypatch.setattr(lanes_driver, "LANE_SPEEDUP", 1e-9)  # never
+    chosen.clear()
+    per_case = run_sweep(dds_model, d).dataset
+    assert chosen and not any(chosen)
+    for name in per_case.data_vars:  # relative to each statistic's largest value (small harmonics)
+        if np.issubdtype(per_case[name].dtype, np.floating):
+            got, want = in_lanes[name].values, per_case[name].values
+            np.testing.assert_array_equal(np.isnan(got), np.isnan(want))  # the same NaN (n/a)
+            diff = np.nanmax(np.abs(got - want))
+            assert diff <= 1e-10 * np.nanmax(np.abs(want)), name

@@ -144,6 +144,12 @@ def test_bench_sweep_reports_its_figures(capsys):
         "sweep_speed_steps_per_s",
         "single_steps_per_s",
         "peak_rss_mb",
+        "batch_kernel_steps_per_s",
+        "batch_per_case_steps_per_s",
     ):
         assert np.isfinite(d[key]) and d[key] > 0, key
     assert d["sweep_cases"] == 2
+    assert d["batch_kernel"] in ("lanes", "per_case")
+    assert d["batch_per_core_ratio"] == pytest.approx(
+        d["batch_kernel_steps_per_s"] / d["threads"] / d["single_steps_per_s"]
+    )

@@ -322,7 +322,9 @@ def cmd_bench_sweep(args) -> None:
         f"sweep:  {d['sweep_wall_s']:.1f} s wall, {d['sweep_speed_steps_per_s']:,.0f} steps/s\n"
         f"single: {d['single_steps_per_s']:,.0f} steps/s (integrate, one case); simulate() one "
         f"case: {d['single_simulate_steps_per_s']:,.0f} steps/s\n"
-        f"integrate_batch alone (16 cases, no records): {d['batch_kernel_steps_per_s']:,.0f} steps/s\n"
+        f"integrate_batch alone (16 cases, no records): {d['batch_kernel_steps_per_s']:,.0f} steps/s "
+        f"({d['batch_kernel']} kernel; per-case kernel {d['batch_per_case_steps_per_s']:,.0f}); "
+        f"per core {d['batch_per_core_ratio']:.2f}x the single trajectory\n"
         f"ratio:  {d['ratio']:.2f}x; peak RSS {d['peak_rss_mb']:.0f} MB"
     )
     args.command = "bench-sweep"  # its own JSON schema: geardyn.bench-sweep/1
