@@ -8,84 +8,40 @@ import numpy as np
 from numba import njit
 
 from .kernel import _lu_solve
-
-_FAST = {"contract"}
-_ZERO8 = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
-
-#: Cases per group (two AVX2 registers of doubles: enough independent accumulators to hide the
-#: latency of the fused multiply-adds). The tuple helpers below are written for 8.
-LANES = 8
-
-
-@njit(cache=True)
-def _load8(arr, i):  # pragma: no cover - compiled
-    return (arr[i, 0], arr[i, 1], arr[i, 2], arr[i, 3], arr[i, 4], arr[i, 5], arr[i, 6], arr[i, 7])
-
-
-@njit(cache=True, fastmath=_FAST)
-def _fma8(acc, b, v):  # pragma: no cover - compiled
-    # acc + b v, lane by lane.
-    return (
-        acc[0] + b * v[0],
-        acc[1] + b * v[1],
-        acc[2] + b * v[2],
-        acc[3] + b * v[3],
-        acc[4] + b * v[4],
-        acc[5] + b * v[5],
-        acc[6] + b * v[6],
-        acc[7] + b * v[7],
-    )
-
-
-@njit(cache=True, fastmath=_FAST)
-def _add_to(arr, i, acc):  # pragma: no cover - compiled
-    # arr[i, :] += acc.
-    for l in range(LANES):
-        arr[i, l] += acc[l]
-
-
-@njit(cache=True, fastmath=_FAST)
-def _axpy_to(arr, i, b, v):  # pragma: no cover - compiled
-    # arr[i, :] += b v.
-    for l in range(LANES):
-        arr[i, l] += b * v[l]
-
-
-@njit(cache=True)
-def _put(arr, i, acc):  # pragma: no cover - compiled
-    for l in range(LANES):
-        arr[i, l] = acc[l]
-
-@njit(cache=True, error_model="numpy")
-def _interp3(table, ic, j, n_samples, freq_hz, phase, t):  # pragma: no cover - compiled
-    # kernel._interp on table[ic]: the same operations in the same order.
-    s = freq_hz * t + phase
-    s = s - np.floor(s)
-    pos = s * n_samples
-    fl = np.floor(pos)
-    w = pos - fl
-    i0 = int(fl)
-    if i0 >= n_samples:
-        i0 -= n_samples
-    i1 = i0 + 1
-    if i1 >= n_samples:
-        i1 -= n_samples
-    v0 = table[ic, j, i0]
-    return v0 + w * (table[ic, j, i1] - v0)
+from .lanes_tuples import (
+    _FAST,
+    _ZERO8,
+    LANES,
+    _add8,
+    _add_scaled,
+    _add_to,
+    _fma8,
+    _inv8,
+    _lerp8,
+    _lin3,
+    _load8,
+    _load_term,
+    _mul8,
+    _newmark_a,
+    _pos8,
+    _put,
+    _sub_mul8,
+)
 
 
 @njit(cache=True, error_model="numpy")
 def _terms_lanes(t, c0, tables, kk, ee, eed):  # pragma: no cover - compiled
-    # kk, ee, eed (r, LANES) = k(t), e(t), edot(t) of the cases c0 .. c0 + LANES - 1.
-    k_tab, k_freq, k_phase, e_tab, ed_tab, e_freq, e_phase = tables
+    # kk, ee, eed (r, LANES) = k(t), e(t), edot(t) of the cases c0 .. c0 + LANES - 1; tables =
+    # (k_tab, e_tab, ed_tab, kf, kp, ef, ep), the frequencies and phases in lanes (r, LANES). The
+    # position in the error tables is computed once for e and edot (the same arithmetic).
+    k_tab, e_tab, ed_tab, kf, kp, ef, ep = tables
     n_k = k_tab.shape[2]
     n_e = e_tab.shape[2]
     for j in range(kk.shape[0]):
-        for l in range(LANES):
-            ic = c0 + l
-            kk[j, l] = _interp3(k_tab, ic, j, n_k, k_freq[ic, j], k_phase[ic, j], t)
-            ee[j, l] = _interp3(e_tab, ic, j, n_e, e_freq[ic, j], e_phase[ic, j], t)
-            eed[j, l] = _interp3(ed_tab, ic, j, n_e, e_freq[ic, j], e_phase[ic, j], t)
+        _put(kk, j, _lerp8(k_tab, c0, j, _pos8(_load8(kf, j), _load8(kp, j), t, n_k)))
+        pos_e = _pos8(_load8(ef, j), _load8(ep, j), t, n_e)
+        _put(ee, j, _lerp8(e_tab, c0, j, pos_e))
+        _put(eed, j, _lerp8(ed_tab, c0, j, pos_e))
 
 
 @njit(cache=True, fastmath=_FAST, error_model="numpy")
@@ -107,39 +63,80 @@ def _low_rank_lanes(a1, cl, g_ptr, g_idx, g_val, q, kk, ee, eed, wv, d):  # prag
 
 
 @njit(cache=True, fastmath=_FAST, error_model="numpy")
-def _gemv_lanes(B, ptr, blk_ptr, vec, out):  # pragma: no cover - compiled
-    # out_b += B_b vec_b on every block b with ptr[b] >= 0 (B_b row-major at B[ptr[b]:]), for the
-    # LANES lanes of the (n, LANES) arrays; four rows at a time (eight independent vector
-    # accumulators), the loads of vec shared by the rows.
+def _gemv_block(Ms, vs, bs, ys, nb):  # pragma: no cover - compiled
+    # ys = bs + Ms vs for one block (Ms nb x nb row-major), LANES lanes; four rows at a time (eight
+    # independent vector accumulators), the loads of vs shared by the rows. The slices are taken
+    # first, so that the inner indices are the loop counter (no wrap-around arithmetic there).
+    m = 0
+    while m + 4 <= nb:
+        M0, M1 = Ms[m * nb : (m + 1) * nb], Ms[(m + 1) * nb : (m + 2) * nb]
+        M2, M3 = Ms[(m + 2) * nb : (m + 3) * nb], Ms[(m + 3) * nb : (m + 4) * nb]
+        acc0 = acc1 = acc2 = acc3 = _ZERO8
+        for j in range(nb):
+            vj = _load8(vs, j)
+            acc0 = _fma8(acc0, M0[j], vj)
+            acc1 = _fma8(acc1, M1[j], vj)
+            acc2 = _fma8(acc2, M2[j], vj)
+            acc3 = _fma8(acc3, M3[j], vj)
+        _put(ys, m, _add8(_load8(bs, m), acc0))
+        _put(ys, m + 1, _add8(_load8(bs, m + 1), acc1))
+        _put(ys, m + 2, _add8(_load8(bs, m + 2), acc2))
+        _put(ys, m + 3, _add8(_load8(bs, m + 3), acc3))
+        m += 4
+    while m < nb:
+        M0 = Ms[m * nb : (m + 1) * nb]
+        acc0 = _ZERO8
+        for j in range(nb):
+            acc0 = _fma8(acc0, M0[j], _load8(vs, j))
+        _put(ys, m, _add8(_load8(bs, m), acc0))
+        m += 1
+
+
+@njit(cache=True, fastmath=_FAST, error_model="numpy")
+def _gemv2_block(Ms, vs, Cs, ws, bs, ys, nb):  # pragma: no cover - compiled
+    # ys = bs + Ms vs + Cs ws for one block, the two products in the same accumulators.
+    m = 0
+    while m + 4 <= nb:
+        M0, M1 = Ms[m * nb : (m + 1) * nb], Ms[(m + 1) * nb : (m + 2) * nb]
+        M2, M3 = Ms[(m + 2) * nb : (m + 3) * nb], Ms[(m + 3) * nb : (m + 4) * nb]
+        C0, C1 = Cs[m * nb : (m + 1) * nb], Cs[(m + 1) * nb : (m + 2) * nb]
+        C2, C3 = Cs[(m + 2) * nb : (m + 3) * nb], Cs[(m + 3) * nb : (m + 4) * nb]
+        acc0 = acc1 = acc2 = acc3 = _ZERO8
+        for j in range(nb):
+            vj = _load8(vs, j)
+            wj = _load8(ws, j)
+            acc0 = _fma8(_fma8(acc0, M0[j], vj), C0[j], wj)
+            acc1 = _fma8(_fma8(acc1, M1[j], vj), C1[j], wj)
+            acc2 = _fma8(_fma8(acc2, M2[j], vj), C2[j], wj)
+            acc3 = _fma8(_fma8(acc3, M3[j], vj), C3[j], wj)
+        _put(ys, m, _add8(_load8(bs, m), acc0))
+        _put(ys, m + 1, _add8(_load8(bs, m + 1), acc1))
+        _put(ys, m + 2, _add8(_load8(bs, m + 2), acc2))
+        _put(ys, m + 3, _add8(_load8(bs, m + 3), acc3))
+        m += 4
+    while m < nb:
+        M0, C0 = Ms[m * nb : (m + 1) * nb], Cs[m * nb : (m + 1) * nb]
+        acc0 = _ZERO8
+        for j in range(nb):
+            acc0 = _fma8(_fma8(acc0, M0[j], _load8(vs, j)), C0[j], _load8(ws, j))
+        _put(ys, m, _add8(_load8(bs, m), acc0))
+        m += 1
+
+
+@njit(cache=True, error_model="numpy")
+def _y0_lanes(PM, pm_ptr, PC, pc_ptr, blk_ptr, sv, q, base, y):  # pragma: no cover - compiled
+    # y0 = base + (A0^-1 M) sv + (A0^-1 C0) q, block by block (the second product only where the
+    # block's damping is not Rayleigh-like, pc_ptr[b] >= 0).
     for b in range(blk_ptr.shape[0] - 1):
-        off = ptr[b]
-        if off < 0:
-            continue
         i0 = blk_ptr[b]
         nb = blk_ptr[b + 1] - i0
-        Bs = B[off : off + nb * nb]
-        m = 0
-        while m + 4 <= nb:
-            r0 = m * nb
-            acc0 = acc1 = acc2 = acc3 = _ZERO8
-            for j in range(nb):
-                vj = _load8(vec, i0 + j)
-                acc0 = _fma8(acc0, Bs[r0 + j], vj)
-                acc1 = _fma8(acc1, Bs[r0 + nb + j], vj)
-                acc2 = _fma8(acc2, Bs[r0 + 2 * nb + j], vj)
-                acc3 = _fma8(acc3, Bs[r0 + 3 * nb + j], vj)
-            _add_to(out, i0 + m, acc0)
-            _add_to(out, i0 + m + 1, acc1)
-            _add_to(out, i0 + m + 2, acc2)
-            _add_to(out, i0 + m + 3, acc3)
-            m += 4
-        while m < nb:
-            r0 = m * nb
-            acc0 = _ZERO8
-            for j in range(nb):
-                acc0 = _fma8(acc0, Bs[r0 + j], _load8(vec, i0 + j))
-            _add_to(out, i0 + m, acc0)
-            m += 1
+        Ms = PM[pm_ptr[b] : pm_ptr[b] + nb * nb]
+        if pc_ptr[b] < 0:
+            _gemv_block(Ms, sv[i0 : i0 + nb], base[i0 : i0 + nb], y[i0 : i0 + nb], nb)
+        else:
+            Cs = PC[pc_ptr[b] : pc_ptr[b] + nb * nb]
+            vs, ws = sv[i0 : i0 + nb], q[i0 : i0 + nb]
+            _gemv2_block(Ms, vs, Cs, ws, base[i0 : i0 + nb], y[i0 : i0 + nb], nb)
 
 
 @njit(cache=True, fastmath=_FAST, error_model="numpy")
@@ -151,12 +148,14 @@ def _axpy_lanes(BT, ptr, blk_ptr, wt_ptr, wt_idx, vec, out):  # pragma: no cover
         nt = wt_ptr[b + 1] - t_lo
         i0 = blk_ptr[b]
         nb = blk_ptr[b + 1] - i0
-        c0 = ptr[b]
+        Ws = BT[ptr[b] : ptr[b] + nt * nb]
+        terms = wt_idx[t_lo : t_lo + nt]
+        os = out[i0 : i0 + nb]
         for m in range(nb):
             acc = _ZERO8
             for tl in range(nt):
-                acc = _fma8(acc, BT[c0 + tl * nb + m], _load8(vec, wt_idx[t_lo + tl]))
-            _add_to(out, i0 + m, acc)
+                acc = _fma8(acc, Ws[tl * nb + m], _load8(vec, terms[tl]))
+            _add_to(os, m, acc)
 
 
 @njit(cache=True, fastmath=_FAST, error_model="numpy")
@@ -170,51 +169,6 @@ def _woodbury_rhs(g_ptr, g_idx, g_val, S, y, wv, u):  # pragma: no cover - compi
         for k in range(r):
             acc = _fma8(acc, S[j, k], _load8(wv, k))
         _put(u, j, acc)
-
-
-@njit(cache=True, error_model="numpy")
-def _mul8(a, b):  # pragma: no cover - compiled
-    # a b, lane by lane (IEEE order, as the per-case kernel).
-    return (
-        a[0] * b[0],
-        a[1] * b[1],
-        a[2] * b[2],
-        a[3] * b[3],
-        a[4] * b[4],
-        a[5] * b[5],
-        a[6] * b[6],
-        a[7] * b[7],
-    )
-
-
-@njit(cache=True, error_model="numpy")
-def _sub_mul8(a, b, c):  # pragma: no cover - compiled
-    # a - b c, lane by lane (IEEE order).
-    return (
-        a[0] - b[0] * c[0],
-        a[1] - b[1] * c[1],
-        a[2] - b[2] * c[2],
-        a[3] - b[3] * c[3],
-        a[4] - b[4] * c[4],
-        a[5] - b[5] * c[5],
-        a[6] - b[6] * c[6],
-        a[7] - b[7] * c[7],
-    )
-
-
-@njit(cache=True, error_model="numpy")
-def _inv8(a):  # pragma: no cover - compiled
-    # 1 / a, lane by lane.
-    return (
-        1.0 / a[0],
-        1.0 / a[1],
-        1.0 / a[2],
-        1.0 / a[3],
-        1.0 / a[4],
-        1.0 / a[5],
-        1.0 / a[6],
-        1.0 / a[7],
-    )
 
 
 @njit(cache=True, error_model="numpy")
@@ -315,66 +269,6 @@ def _record_lanes(idx, c0, x, v, a, kk, ee, eed, cl, gmat, rec):  # pragma: no c
 
 
 @njit(cache=True, fastmath=_FAST, error_model="numpy")
-def _newmark_a(a0, a2, a3, xn, xo, vo, ao):  # pragma: no cover - compiled
-    # a_{n+1} = a0 (x_{n+1} - x_n) - a2 v_n - a3 a_n, lane by lane.
-    return (
-        a0 * (xn[0] - xo[0]) - a2 * vo[0] - a3 * ao[0],
-        a0 * (xn[1] - xo[1]) - a2 * vo[1] - a3 * ao[1],
-        a0 * (xn[2] - xo[2]) - a2 * vo[2] - a3 * ao[2],
-        a0 * (xn[3] - xo[3]) - a2 * vo[3] - a3 * ao[3],
-        a0 * (xn[4] - xo[4]) - a2 * vo[4] - a3 * ao[4],
-        a0 * (xn[5] - xo[5]) - a2 * vo[5] - a3 * ao[5],
-        a0 * (xn[6] - xo[6]) - a2 * vo[6] - a3 * ao[6],
-        a0 * (xn[7] - xo[7]) - a2 * vo[7] - a3 * ao[7],
-    )
-
-
-@njit(cache=True, fastmath=_FAST, error_model="numpy")
-def _lin3(c1, p, c2, q, c3, w):  # pragma: no cover - compiled
-    # c1 p + c2 q + c3 w, lane by lane.
-    return (
-        c1 * p[0] + c2 * q[0] + c3 * w[0],
-        c1 * p[1] + c2 * q[1] + c3 * w[1],
-        c1 * p[2] + c2 * q[2] + c3 * w[2],
-        c1 * p[3] + c2 * q[3] + c3 * w[3],
-        c1 * p[4] + c2 * q[4] + c3 * w[4],
-        c1 * p[5] + c2 * q[5] + c3 * w[5],
-        c1 * p[6] + c2 * q[6] + c3 * w[6],
-        c1 * p[7] + c2 * q[7] + c3 * w[7],
-    )
-
-
-@njit(cache=True, fastmath=_FAST, error_model="numpy")
-def _add_scaled(p, c, q):  # pragma: no cover - compiled
-    # p + c q, lane by lane.
-    return (
-        p[0] + c * q[0],
-        p[1] + c * q[1],
-        p[2] + c * q[2],
-        p[3] + c * q[3],
-        p[4] + c * q[4],
-        p[5] + c * q[5],
-        p[6] + c * q[6],
-        p[7] + c * q[7],
-    )
-
-
-@njit(cache=True, fastmath=_FAST, error_model="numpy")
-def _load_term(c, g, k, e, ed):  # pragma: no cover - compiled
-    # c g - (k e + c edot), lane by lane.
-    return (
-        c[0] * g[0] - (k[0] * e[0] + c[0] * ed[0]),
-        c[1] * g[1] - (k[1] * e[1] + c[1] * ed[1]),
-        c[2] * g[2] - (k[2] * e[2] + c[2] * ed[2]),
-        c[3] * g[3] - (k[3] * e[3] + c[3] * ed[3]),
-        c[4] * g[4] - (k[4] * e[4] + c[4] * ed[4]),
-        c[5] * g[5] - (k[5] * e[5] + c[5] * ed[5]),
-        c[6] * g[6] - (k[6] * e[6] + c[6] * ed[6]),
-        c[7] * g[7] - (k[7] * e[7] + c[7] * ed[7]),
-    )
-
-
-@njit(cache=True, fastmath=_FAST, error_model="numpy")
 def _load_row(i, nc, lam_i, mu_i, fA, xn, vn, an, q, sv, base):  # pragma: no cover - compiled
     # kernel._load_vectors at DOF i: q = a1 x + a4 v + a5 a, sv = a0 x + a2 v + a3 a + mu q,
     # base = A0^-1 F0 + lam q, from the tuples xn, vn, an (the same code at a chunk's start as in the
@@ -423,5 +317,3 @@ def _scatter(src, c0, out):  # pragma: no cover - compiled
     for i in range(src.shape[0]):
         for l in range(LANES):
             out[c0 + l, i] = src[i, l]
-
-
