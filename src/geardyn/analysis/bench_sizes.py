@@ -10,7 +10,8 @@ For every model (one row):
   step loop's: :math:`n / (t_n - t_{setup})` (:func:`_loop_rate`) with :math:`n` chosen for about
   ``target_s`` of stepping (and at least four set-ups' time), the best of ``repeats`` runs after
   a warm-up call that compiles;
-* ``auto_path``: the path ``path="auto"`` picks;
+* ``auto_path``: the path ``path="auto"`` picks for a run of :data:`AUTO_RUN_S` without records
+  (``auto_is_best``: whether it is the one with the faster step loop);
 * ``max_relative_difference`` of each path against the plain reference
   :func:`~geardyn.analysis.newmark.integrate_reference` on the same window from the same state:
   :math:`\\max_{s,i}|x^{path}_{s,i} - x^{ref}_{s,i}| / \\max_{s,i}|x^{ref}_{s,i}|` over every
@@ -51,6 +52,9 @@ from .transient import to_low_rank
 
 #: the rows of the growth fit: models up to this many DOF (issue 13: "up to 1,200 DOF")
 GROWTH_MAX_DOFS = 1200
+#: the run for which the path ``auto`` picks is asked: this long, no records (the set-up, an
+#: eigen-decomposition for the modal path, is spread over its steps)
+AUTO_RUN_S = 1.0
 #: threads of the batch measurement, and its cases
 BATCH_THREADS = 2
 BATCH_CASES = 16
@@ -80,8 +84,8 @@ def _path_kw(path: str | None) -> dict:
 
 
 def _auto_path(lrs, dt: float, n_steps: int) -> tuple[str, str]:
-    """The path ``path="auto"`` takes, and why, for a run like the timed ones (``n_steps``, no
-    records); ``block`` when the integrator has only that one."""
+    """The path ``path="auto"`` takes, and why, for a run of ``n_steps`` without records;
+    ``block`` when the integrator has only that one."""
     if available_paths() == ["block"]:
         return "block", "block: the only path of this integrator"
     if hasattr(nm, "choose_path"):
@@ -192,7 +196,7 @@ def measure_row(model, refinement: int, *, settle_steps: int, timing: dict, wind
     rates, steps, setups = time_paths(lrs, dt, state, t0, paths, **timing)
     diffs, force_diffs, n_ref, ref_rate = agreement(lrs, dt, state, t0, paths, **window)
     best = max(rates, key=rates.get)
-    auto, reason = _auto_path(lrs, dt, steps["block"])
+    auto, reason = _auto_path(lrs, dt, int(round(AUTO_RUN_S / dt)))
     return {
         "dof_model": model.dof_model,
         "refinement": int(refinement),
