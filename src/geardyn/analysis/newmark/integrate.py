@@ -236,7 +236,7 @@ def integrate_batch(
         axis.
     lanes : bool, optional
         ``None`` (default): the lanes kernel when the terms are linear and it is expected to be the
-        faster on the numba threads (:func:`.lanes_driver.use_lanes`: e.g. 16 or more cases on 2
+        faster on the numba threads (:func:`.lanes_driver.use_lanes`: 9 or more cases on 2
         threads), the per-case kernel otherwise; ``True`` forces the lanes (a ValueError with contact
         laws), ``False`` the per-case kernel.
 

@@ -15,9 +15,10 @@ from .lanes import LANES, _advance_lanes
 from .scheme import RecordChunk, RecordSink
 from .system import LowRankSystem
 
-#: Measured speed of one lane group per case-step, relative to the per-case kernel on one core (DDS
-#: preset, `geardyn bench --sweep`: about 1.35-1.5); used only to choose between the two kernels.
-LANE_SPEEDUP = 1.4
+#: Speed of the lanes kernel per case-step over the per-case kernel's, on the same threads (measured
+#: on the DDS preset, `geardyn bench --sweep`: 2.3-2.4x wall clock, 2.3-2.9x CPU time; taken lower):
+#: used only to choose between the two kernels.
+LANE_SPEEDUP = 2.0
 
 
 def use_lanes(lanes: bool | None, base: LowRankSystem, n_cases: int) -> bool:
@@ -26,8 +27,8 @@ def use_lanes(lanes: bool | None, base: LowRankSystem, n_cases: int) -> bool:
     ``lanes=None`` (automatic): when the terms are linear (no contact law) and the lanes are expected
     to finish first on the ``T = numba.get_num_threads()`` threads: with ``G = ceil(n / LANES)``
     groups (the last padded) against one case per thread iteration,
-    ``ceil(G / T) LANES / LANE_SPEEDUP < ceil(n / T)``. Thus 16 or more cases on 2 threads use the
-    lanes, 8 do not (one group would leave a thread idle). ``True`` forces the lanes (not with
+    ``ceil(G / T) LANES / LANE_SPEEDUP < ceil(n / T)``. Thus on 2 threads 9 or more cases use the
+    lanes, 8 or fewer do not (one group would leave a thread idle). ``True`` forces the lanes (not with
     contact laws), ``False`` the per-case kernel.
     """
     if lanes is None:

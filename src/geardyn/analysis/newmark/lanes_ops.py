@@ -242,9 +242,10 @@ def _lu_lanes(S, d, u, wv, A1, z1, dzb):  # pragma: no cover - compiled
             dzb[j, l] = wv[j, l] - z1[j]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, fastmath=_FAST, error_model="numpy")
 def _record_lanes(idx, c0, x, v, a, kk, ee, eed, cl, gmat, rec):  # pragma: no cover - compiled
-    # kernel._record for the lanes of the group (cases c0 ..), record row idx.
+    # kernel._record for the lanes of the group (cases c0 ..), record row idx: the term quantities
+    # computed for the eight lanes at once, then written case by case.
     rec_dofs, rec_x, rec_v, rec_a, rec_terms = rec
     g_ptr, g_idx, g_val = gmat
     for l in range(LANES):
@@ -254,18 +255,21 @@ def _record_lanes(idx, c0, x, v, a, kk, ee, eed, cl, gmat, rec):  # pragma: no c
             rec_x[ic, idx, m] = x[dof, l]
             rec_v[ic, idx, m] = v[dof, l]
             rec_a[ic, idx, m] = a[dof, l]
-        for j in range(kk.shape[0]):
-            dl = 0.0
-            dd = 0.0
-            for mm in range(g_ptr[j], g_ptr[j + 1]):
-                dl += g_val[mm] * x[g_idx[mm], l]
-                dd += g_val[mm] * v[g_idx[mm], l]
-            dl += ee[j, l]
-            dd += eed[j, l]
-            rec_terms[ic, 0, idx, j] = dl
-            rec_terms[ic, 1, idx, j] = dd
-            rec_terms[ic, 2, idx, j] = kk[j, l]
-            rec_terms[ic, 3, idx, j] = kk[j, l] * dl + cl[j, l] * dd
+    for j in range(kk.shape[0]):
+        dl = _ZERO8
+        dd = _ZERO8
+        for mm in range(g_ptr[j], g_ptr[j + 1]):
+            dl = _fma8(dl, g_val[mm], _load8(x, g_idx[mm]))
+            dd = _fma8(dd, g_val[mm], _load8(v, g_idx[mm]))
+        dl = _add8(dl, _load8(ee, j))
+        dd = _add8(dd, _load8(eed, j))
+        kj = _load8(kk, j)
+        force = _add8(_mul8(kj, dl), _mul8(_load8(cl, j), dd))
+        for l in range(LANES):
+            rec_terms[c0 + l, 0, idx, j] = dl[l]
+            rec_terms[c0 + l, 1, idx, j] = dd[l]
+            rec_terms[c0 + l, 2, idx, j] = kj[l]
+            rec_terms[c0 + l, 3, idx, j] = force[l]
 
 
 @njit(cache=True, fastmath=_FAST, error_model="numpy")
