@@ -36,7 +36,7 @@ Three entry points share the same Newmark scheme (:class:`Newmark`) and the same
   *Matrix Computations*, 4th ed., 2013, §2.1.4): only block mat-vecs, :math:`O(nr)` work and a small
   :math:`r\\times r` factorisation per step, in a loop compiled with numba.
 * :func:`integrate_batch` -- several operating points sharing :math:`M, C_0, K_0, G` (a speed sweep) in
-  one compiled call, parallel over the cases.
+  one compiled call, parallel over the cases; with linear terms, eight cases at a time in SIMD lanes.
 * :func:`integrate_reference` -- the plain algorithm in numpy: rebuild :math:`K(t)`, :math:`C`, form
   the dense effective matrix and solve it every step. Slow; used to check the fast one.
 
@@ -56,6 +56,8 @@ A. George, J. W. H. Liu, "The evolution of the minimum degree ordering algorithm
 # (Newmark coefficients, NewmarkResult), `factor` (block split of A0, LU, Rayleigh detection, Woodbury S,
 # L D L^T pattern), `kernel` (the compiled step loop and its argument layout), `contact` (the contact
 # laws, their states and counts), `contact_kernel` (the compiled step loop with contact states),
+# `lanes`, `lanes_ops`, `lanes_tuples` (the batch step loop with the cases in SIMD lanes) and
+# `lanes_driver` (when it applies, padding, compiling it with the SLP vectoriser),
 # `integrate` (the fast drivers: validation, chunking, records), `reference` (the plain integrator
 # and the benchmark) and `reference_contact` (its Newton-Raphson version for contact laws).
 
