@@ -74,15 +74,16 @@ def test_lanes_equal_integrate_per_case(n_cases: int) -> None:
     assert rel_diff(batch[0].force, batch[1].force) > 1e-3  # the cases do differ
 
 
-@pytest.mark.parametrize("kind", ["free", "general", "negative"])
+@pytest.mark.parametrize("kind", ["free", "general", "negative", "gyroscopic"])
 def test_lanes_within_the_integrators_roundoff(kind: str) -> None:
-    # rigid-body drift (free chains), non-Rayleigh damping, and k + a1 c < 0 in some lanes (the LU
-    # path for the whole group): the lanes differ from integrate by less than integrate's own
+    # rigid-body drift (free chains), non-Rayleigh damping, k + a1 c < 0 in some lanes (the LU path
+    # for the whole group) and a skew-symmetric damping part (S not symmetric: always the LU path): the lanes differ from integrate by less than integrate's own
     # difference from the plain reference
     base = {
         "free": multi_dof(),
         "general": multi_dof(damping="general"),
         "negative": multi_dof(negative_term=True),
+        "gyroscopic": multi_dof(damping="gyroscopic"),
     }[kind]
     cases = cases_of(base, LANES + 1, seed=3)
     batch = integrate_batch(cases, lanes=True, **RUN)
