@@ -190,7 +190,7 @@ def dds():
 def test_dds_shorter_settle_same_response(dds, rpm):
     """On the DDS preset the monitor ends the transient before the old rule, and the kept mesh
     forces agree with a run settled by the old rule from rest over the same absolute window."""
-    new = run_response(dds, speed_rpm=rpm, duration_s=0.1)
+    new = run_response(dds, speed_rpm=rpm, duration_s=0.1, settle="periodic")
     ds = new.dataset
     assert ds.attrs["settle_rule"] in ("periodic", "decay-estimate")
     cap = ds.attrs["settle_cap_s"]
@@ -219,7 +219,7 @@ def test_continued_run_keeps_its_start_and_is_monitored(dds):
     """A speed step continued from the previous speed's end (as an up-sweep): the start is that
     state, the monitor ends the transient, and the kept mesh forces agree with a run from rest by the
     old rule over the same absolute window."""
-    first = run_response(dds, speed_rpm=500.0, duration_s=0.05)
+    first = run_response(dds, speed_rpm=500.0, duration_s=0.05, settle="periodic")
     t0 = first.final_time_s * 500.0 / 520.0
     step = run_response(
         dds,
@@ -228,6 +228,7 @@ def test_continued_run_keeps_its_start_and_is_monitored(dds):
         static=first.static,
         start=first.final_state,
         start_time_s=t0,
+        settle="periodic",
     )
     ds = step.dataset
     assert ds.attrs["settle_rule"] in ("periodic", "decay-estimate", "decay-bound")

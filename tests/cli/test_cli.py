@@ -178,12 +178,12 @@ def test_run_keep_hz_sets_the_step(capsys):
 
 
 def test_run_settle_mode(capsys):
-    """The settle monitor by default (it ends before its cap, the old rule, and says which rule
-    ended it); --settle-mode decay keeps the old fixed rule."""
-    new = run_json(capsys, "run", str(PRESET), "--duration", "0.02")
+    """The fixed rule by default; --settle-mode periodic runs the settle monitor, which ends before
+    its cap (the fixed rule's time) and says which rule ended it."""
+    old = run_json(capsys, "run", str(PRESET), "--duration", "0.02")
+    assert old["settle_rule"] == "decay" and old["settle_cap_s"] is None
+    new = run_json(capsys, "run", str(PRESET), "--duration", "0.02", "--settle-mode", "periodic")
     assert new["settle_rule"] in ("periodic", "decay-estimate")
     assert 0 < new["settle_s"] < new["settle_cap_s"]
     assert new["settle_wall_s"] > 0
-    old = run_json(capsys, "run", str(PRESET), "--duration", "0.02", "--settle-mode", "decay")
-    assert old["settle_rule"] == "decay" and old["settle_cap_s"] is None
     assert old["settle_s"] == pytest.approx(new["settle_cap_s"], rel=1e-12)

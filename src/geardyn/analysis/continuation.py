@@ -88,7 +88,7 @@ def sweep_continued(
     scheme: nm.Newmark | None = None,
     keep_datasets: bool = False,
     progress: Callable[[int, int], None] | None = None,
-    settle: str = "periodic",
+    settle: str = "decay",
 ) -> list[dict]:
     """Time responses at ``speeds_rpm`` in sweep order, each continued from the previous one.
 
@@ -107,9 +107,10 @@ def sweep_continued(
     output_rate_hz, dt_s, nodes, scheme : as :func:`~.transient.run_response`.
     keep_datasets : also return each speed's Dataset (key ``"dataset"``).
     progress : ``progress(speeds_done, n_speeds)``, after each speed.
-    settle : as :func:`~.transient.run_response`: with ``"periodic"`` (default) the first speed
-        starts from the periodic steady state, the others from the previous speed's end, and each
-        settles until the settle monitor finds it steady (:mod:`.settle`).
+    settle : as :func:`~.transient.run_response` (default ``"decay"``, the fixed rule): with
+        ``"periodic"`` the first speed starts from the periodic steady state, the others from the
+        previous speed's end, and each settles until the settle monitor finds it steady
+        (:mod:`.settle`).
 
     Returns
     -------

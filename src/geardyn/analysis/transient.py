@@ -143,7 +143,7 @@ def run_response(
     channels: tuple[LinearChannel, ...] = (),
     memory_budget_bytes: int | None = None,
     writer=None,
-    settle: str = "periodic",
+    settle: str = "decay",
 ) -> Response:
     """Time response at one operating point (see module doc).
 
@@ -173,11 +173,14 @@ def run_response(
         (:mod:`.continuation`). The Dataset's time axis still counts from the end of the transient.
     channels : extra linear channels of the accelerations to record (sensors).
     memory_budget_bytes : the most the output may take (default half the machine's memory).
-    settle : how the transient ends when ``settle_s`` is not given: ``"periodic"`` (default) starts
-        from the periodic steady state of the mean system (:mod:`.periodic_start`; a given ``start``
-        is kept) and stops when the settle monitor finds the mesh response steady (:mod:`.settle`),
-        at the latest at the fixed rule; ``"decay"``: the fixed rule ln(1000)/min(zeta w) from the
-        static solution at rest (or ``start``), as before. The attributes ``settle_s`` and
+    settle : how the transient ends when ``settle_s`` is not given: ``"decay"`` (default) the fixed
+        rule ln(1000)/min(zeta w) from the static solution at rest (or ``start``); ``"periodic"``
+        starts from the periodic steady state of the mean system (:mod:`.periodic_start`; a given
+        ``start`` is kept) and stops when the settle monitor finds the mesh response steady
+        (:mod:`.settle`), at the latest at the fixed rule. On the DDS preset ``"periodic"`` settles
+        in 0.29-0.35 s of simulated time instead of 0.54 s but takes 0.4-0.6 s more wall time (the
+        frequency-domain start costs more than the 25k integrator steps it saves), hence the
+        default; it pays where the slowest mode decays slowly (light damping: long fixed settles). The attributes ``settle_s`` and
         ``settle_rule`` say what happened (``periodic_harmonics``, ``settle_windows`` and
         ``settle_wall_s`` too with the monitor).
     writer : stream the output to a writer instead of memory (:class:`geardyn.results.stream.ZarrRunWriter`,

@@ -95,9 +95,10 @@ def _add_run(sub) -> None:
     sp.add_argument(
         "--settle-mode",
         choices=("periodic", "decay"),
-        default="periodic",
-        help="automatic transient: periodic (default: periodic start and settle monitor, capped by "
-        "the fixed rule) or decay (the fixed rule ln(1000)/min(zeta w) from rest)",
+        default="decay",
+        help="automatic transient: decay (default: the fixed rule ln(1000)/min(zeta w) from rest) "
+        "or periodic (the mean system's periodic steady state as start, a settle monitor, capped "
+        "by the fixed rule)",
     )
     sp.add_argument("--dt", type=float, help="time step (s); must divide the output interval")
     sp.add_argument(
