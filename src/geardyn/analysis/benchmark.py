@@ -34,14 +34,19 @@ def run_benchmark(
     contact: dict | None = None,
     speed_rpm: float | None = None,
     torque_nm: float | None = None,
+    changes: dict | None = None,
 ) -> dict:
     """Steps per second of both integrators, their ratio and the largest relative difference.
+
+    ``changes`` (key path -> value, as :meth:`Model.with_changes`) benchmarks a variant of the model.
 
     ``contact`` (model-file changes of the meshes' contact laws, e.g.
     ``{"meshes.stage2.contact": "separation"}``) benchmarks the contact integrators instead
     (:func:`contact_benchmark`); ``speed_rpm``, ``torque_nm`` change the operating point.
     """
     model = load_model(model_path or preset_path())
+    if changes:
+        model = model.with_changes(changes)
     if dof_model:
         model = model.with_dof_model(dof_model)
     if speed_rpm is not None or torque_nm is not None:

@@ -217,6 +217,9 @@ def cmd_bench(args) -> None:
 
         cmd_bench_sweep(args)
         return
+    from ..config.paths import parse_assignment
+
+    changes = dict(parse_assignment(s) for s in (getattr(args, "set", None) or []))
     contact = None
     if args.contact:
         from ..model import load_model
@@ -231,6 +234,7 @@ def cmd_bench(args) -> None:
         contact=contact,
         speed_rpm=args.speed,
         torque_nm=args.torque,
+        changes=changes,
     )
     if contact:
         emit(args, d, _bench_contact_text(d))
