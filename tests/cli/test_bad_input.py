@@ -201,3 +201,23 @@ def test_console_exit_code_without_traceback(tmp_path):
     assert (
         r.returncode == 2 and "Traceback" not in r.stderr and "geardyn: error: bearings" in r.stderr
     )
+
+
+def test_a_run_over_the_time_budget_is_refused_at_once(capsys):
+    """--keep-hz 1e7 asks for a 5 ns step (3e8 steps): refused before any integration, with the
+    estimate and what fits; a larger --max-time-s is the way to ask for it anyway."""
+    err = _err(capsys, ["run", str(PRESET), "--keep-hz", "1e7"])
+    assert err.startswith("geardyn: error: --max-time-s:") and "estimated" in err and "fit" in err
+    assert "--max-time-s" in _err(capsys, ["run", str(PRESET), "--max-time-s", "1e-3"])
+    assert "--max-time-s" in _err(capsys, ["run", str(PRESET), "--max-time-s", "-1"])
+
+
+def test_time_estimate_scales_with_the_steps():
+    from geardyn import load_model, solve_static
+    from geardyn.analysis.newmark import estimated_seconds
+    from geardyn.analysis.transient import to_low_rank
+
+    lrs = to_low_rank(solve_static(load_model(PRESET), ste=False).system)
+    one = estimated_seconds(lrs, 100_000)
+    assert 0 < one < 10 and estimated_seconds(lrs, 0) == 0.0
+    assert estimated_seconds(lrs, 1_000_000) == pytest.approx(10 * one, rel=1e-12)

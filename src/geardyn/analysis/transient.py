@@ -107,6 +107,21 @@ def simulate(model, **kwargs) -> xr.Dataset:
     return run_response(model, **kwargs).dataset
 
 
+def _check_time(lrs, grid: TimeGrid, budget_s: float | None) -> None:
+    """Refuse, before any compute, a run whose integration is estimated over ``budget_s``."""
+    steps = grid.n_settle_steps + grid.n_steps
+    need = nm.estimated_seconds(lrs, steps)
+    if budget_s is not None and need > budget_s:
+        raise ModelError(
+            "time_budget_s",
+            budget_s,
+            f"the run needs {steps:.3g} steps of {grid.dt_s:.3g} s (settle {grid.settle_s:.3g} s + "
+            f"{grid.duration_s:.3g} s), estimated {need:.3g} s of integration, over the time budget; "
+            f"about {grid.duration_s * budget_s / need:.3g} s fit at this time step: raise the budget, "
+            "shorten the run or use a coarser time step (a larger dt, a lower keep frequency)",
+        )
+
+
 def _check_budget(plan: RecordingPlan, grid: TimeGrid, nodes, model, budget: int | None) -> None:
     """Refuse, before any compute, an output that would not fit the memory budget; say what fits."""
     need = memory_estimate_bytes(plan, len(nodes), len(model.meshes), len(model.bearings))
@@ -144,6 +159,7 @@ def run_response(
     memory_budget_bytes: int | None = None,
     writer=None,
     settle: str = "decay",
+    time_budget_s: float | None = None,
 ) -> Response:
     """Time response at one operating point (see module doc).
 
@@ -183,6 +199,8 @@ def run_response(
         default; it pays where the slowest mode decays slowly (light damping: long fixed settles). The attributes ``settle_s`` and
         ``settle_rule`` say what happened (``periodic_harmonics``, ``settle_windows`` and
         ``settle_wall_s`` too with the monitor).
+    time_budget_s : refuse (ModelError, before any compute) a run whose integration is estimated
+        (:func:`geardyn.analysis.newmark.estimated_seconds`) to take longer [s]; default no limit.
     writer : stream the output to a writer instead of memory (:class:`geardyn.results.stream.ZarrRunWriter`,
         for runs larger than memory): the returned Dataset then reads from its store.
     """
@@ -204,6 +222,7 @@ def run_response(
         settle_s=settle_s,
         keep_hz=keep_hz,
     )
+    _check_time(lrs, grid, time_budget_s)
     nodes = resolve_nodes(model, nodes)
     x0, v0 = (
         (st.x.copy(), np.zeros(system.n))

@@ -118,6 +118,13 @@ def _add_run(sub) -> None:
         help="stream the output into the --out FILE.zarr as it is computed (runs larger than memory)",
     )
     sp.add_argument(
+        "--max-time-s",
+        type=float,
+        default=600.0,
+        help="time budget of the integration (s, estimated before it starts; default 600); "
+        "longer runs are refused",
+    )
+    sp.add_argument(
         "--max-memory-gb",
         type=float,
         help="memory budget of the output (default half the machine's memory); larger runs are refused",

@@ -48,6 +48,7 @@ def check_run_flags(args) -> None:
         ("--rate", "rate", "Hz"),
         ("--keep-hz", "keep_hz", "Hz"),
         ("--max-memory-gb", "max_memory_gb", "GB"),
+        ("--max-time-s", "max_time_s", "s"),
         ("--plot-fmax-hz", "plot_fmax_hz", "Hz"),
     ):
         _positive_flag(flag, getattr(args, attr, None), unit)
@@ -82,6 +83,7 @@ _FLAGS = {
     "dt_s": "--dt",
     "keep_hz": "--keep-hz",
     "output_rate_hz": "--rate",
+    "time_budget_s": "--max-time-s",
 }
 
 
@@ -103,6 +105,7 @@ def _run(args, model, static, writer):
             if args.max_memory_gb is None
             else int(args.max_memory_gb * 2**30),
             writer=writer,
+            time_budget_s=args.max_time_s,
         )
     except ModelError as exc:
         flag = _FLAGS.get(exc.field)

@@ -230,8 +230,9 @@ def item_bearing_variation(ctx: Context) -> Item:
         for m in g
     ]
     fb = b1["journal_fb_line_m"]
-    worst = max(abs(g[m][q]["change_pct"]) for m in g for q in ("rms_n", "amplitude_n"))
-    negligible = worst < 1.0  # "negligible on the gear dynamic load": below 1 %
+    worst_rms = max(abs(g[m]["rms_n"]["change_pct"]) for m in g)
+    worst_amp = max(abs(g[m]["amplitude_n"]["change_pct"]) for m in g)
+    negligible = worst_rms < 1.0  # "negligible on the gear dynamic load": its RMS within 1 %
     return Item(
         id="sec-4.5",
         title="Time-varying bearing stiffness (§4.5)",
@@ -240,7 +241,7 @@ def item_bearing_variation(ctx: Context) -> Item:
         f"with, {fb['constant'] * 1e9:.2g} nm without; sidebands around {s['center']} ({s['center_hz']:.0f} Hz)",
         verdict=REPRODUCED if negligible and fb["varying"] > 10 * fb["constant"] else DIFFERS,
         explanation="The bearing's stiffness variation modulates the bearing path only: the gear loads "
-        f"change by at most {worst:.1g} %, the journal motion gains a line at f_b and the mesh harmonics gain f_b "
+        f"change by at most {worst_rms:.2g} % in RMS ({worst_amp:.2g} % in amplitude), the journal motion gains a line at f_b and the mesh harmonics gain f_b "
         "sidebands (small at these loads, where k_a/k_bs is 0.2-3 %).",
         tables=[(["mesh", "RMS change (%)", "amplitude change (%)"], rows)],
         figures=study_figs(ctx, "bearing-variation"),

@@ -66,6 +66,7 @@ from .integrate import integrate as integrate
 from .integrate import integrate_batch as integrate_batch
 from .path import PATHS as PATHS
 from .path import choose_path as choose_path
+from .path import estimated_seconds as estimated_seconds
 from .reference import benchmark as benchmark
 from .reference import integrate_reference as integrate_reference
 from .scheme import ModalInfo as ModalInfo
@@ -88,6 +89,7 @@ __all__ = [
     "RecordSink",
     "benchmark",
     "choose_path",
+    "estimated_seconds",
     "evaluate_terms",
     "integrate",
     "integrate_batch",

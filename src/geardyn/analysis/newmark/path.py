@@ -170,3 +170,15 @@ def choose_path(
     if t_modal < _MARGIN * t_block:
         return "modal", f"modal: {est}"
     return "block", f"block: {est}"
+
+
+def estimated_seconds(system: LowRankSystem, n_steps: int) -> float:
+    """Estimated wall time [s] of ``n_steps`` steps on the path ``"auto"`` would take (one thread,
+    from the cost model above; within about 2x of the measured time on the DDS preset)."""
+    if n_steps <= 0:
+        return 0.0
+    path, _ = choose_path(system, n_steps, record_every=max(n_steps, 1), n_record_dofs=0)
+    c = _costs(system)
+    if path == "modal":
+        return n_steps * c.modal_step / _RATE_MODAL + c.modal_once / _RATE_EIGH
+    return n_steps * c.block_step / _RATE_BLOCK
