@@ -222,8 +222,12 @@ def run_response(
         settle_s=settle_s,
         keep_hz=keep_hz,
     )
-    _check_time(lrs, grid, time_budget_s)
     nodes = resolve_nodes(model, nodes)
+    chans = (*sensor_channels(system), *channels)
+    if writer is None:  # memory, then time: both before any compute (also the settle monitor's)
+        plan = recording_plan(model, system, grid, nodes, chans)
+        _check_budget(plan, grid, nodes, model, memory_budget_bytes)
+    _check_time(lrs, grid, time_budget_s)
     x0, v0 = (
         (st.x.copy(), np.zeros(system.n))
         if start is None
@@ -234,9 +238,7 @@ def run_response(
         grid, x0, v0, monitor = monitored_settle(
             model, system, lrs, grid, scheme, x0, v0, start is None, start_time_s
         )
-    plan = recording_plan(model, system, grid, nodes, (*sensor_channels(system), *channels))
-    if writer is None:
-        _check_budget(plan, grid, nodes, model, memory_budget_bytes)
+    plan = recording_plan(model, system, grid, nodes, chans)
     total = plan.n_pre + plan.n_main
     if plan.n_pre and monitor is None:
         pre = nm.integrate(
