@@ -107,6 +107,15 @@ def simulate(model, **kwargs) -> xr.Dataset:
     return run_response(model, **kwargs).dataset
 
 
+def _check_first(model, system, lrs, grid, nodes, chans, writer, memory_budget, time_budget_s):
+    """Memory (unless streamed to a writer), then time: both before any compute, the settle
+    monitor's included."""
+    if writer is None:
+        plan = recording_plan(model, system, grid, nodes, chans)
+        _check_budget(plan, grid, nodes, model, memory_budget)
+    _check_time(lrs, grid, time_budget_s)
+
+
 def _check_time(lrs, grid: TimeGrid, budget_s: float | None) -> None:
     """Refuse, before any compute, a run whose integration is estimated over ``budget_s``."""
     steps = grid.n_settle_steps + grid.n_steps
@@ -224,10 +233,7 @@ def run_response(
     )
     nodes = resolve_nodes(model, nodes)
     chans = (*sensor_channels(system), *channels)
-    if writer is None:  # memory, then time: both before any compute (also the settle monitor's)
-        plan = recording_plan(model, system, grid, nodes, chans)
-        _check_budget(plan, grid, nodes, model, memory_budget_bytes)
-    _check_time(lrs, grid, time_budget_s)
+    _check_first(model, system, lrs, grid, nodes, chans, writer, memory_budget_bytes, time_budget_s)
     x0, v0 = (
         (st.x.copy(), np.zeros(system.n))
         if start is None
