@@ -109,11 +109,12 @@ def simulate(model, **kwargs) -> xr.Dataset:
 
 def _check_first(model, system, lrs, grid, nodes, chans, writer, memory_budget, time_budget_s):
     """Memory (unless streamed to a writer), then time: both before any compute, the settle
-    monitor's included."""
+    monitor's included. The recording plan of ``grid``."""
+    plan = recording_plan(model, system, grid, nodes, chans)
     if writer is None:
-        plan = recording_plan(model, system, grid, nodes, chans)
         _check_budget(plan, grid, nodes, model, memory_budget)
     _check_time(lrs, grid, time_budget_s)
+    return plan
 
 
 def _check_time(lrs, grid: TimeGrid, budget_s: float | None) -> None:
@@ -233,7 +234,9 @@ def run_response(
     )
     nodes = resolve_nodes(model, nodes)
     chans = (*sensor_channels(system), *channels)
-    _check_first(model, system, lrs, grid, nodes, chans, writer, memory_budget_bytes, time_budget_s)
+    plan = _check_first(
+        model, system, lrs, grid, nodes, chans, writer, memory_budget_bytes, time_budget_s
+    )
     x0, v0 = (
         (st.x.copy(), np.zeros(system.n))
         if start is None
@@ -244,7 +247,7 @@ def run_response(
         grid, x0, v0, monitor = monitored_settle(
             model, system, lrs, grid, scheme, x0, v0, start is None, start_time_s
         )
-    plan = recording_plan(model, system, grid, nodes, chans)
+        plan = recording_plan(model, system, grid, nodes, chans)  # the monitor's settle time
     total = plan.n_pre + plan.n_main
     if plan.n_pre and monitor is None:
         pre = nm.integrate(

@@ -10,12 +10,17 @@ from ..config.paths import parse_assignment
 from ..model import load_model
 
 
+def set_changes(args) -> dict:
+    """The ``--set PATH=VALUE`` options as model changes (key path -> value), in order."""
+    return dict(parse_assignment(s) for s in getattr(args, "set", None) or [])
+
+
 def load(args):
     """The model of ``args.model`` with ``--set`` changes, ``--dof-model``, ``--speed``/``--torque``."""
     model = load_model(args.model)
-    sets = getattr(args, "set", None) or []
-    if sets:
-        model = model.with_changes(dict(parse_assignment(s) for s in sets))
+    changes = set_changes(args)
+    if changes:
+        model = model.with_changes(changes)
     if getattr(args, "dof_model", None):
         model = model.with_dof_model(args.dof_model)
     if getattr(args, "speed", None) is not None or getattr(args, "torque", None) is not None:

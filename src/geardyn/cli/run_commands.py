@@ -21,7 +21,7 @@ from ..errors import ModelError
 from ..results.io import DATASET_FORMATS, check_output_folder, check_output_path, save_dataset
 from ..results.summary import run_dict
 from .contact_options import contact_changes, with_contact_flags
-from .output import Progress, emit, load, table
+from .output import Progress, emit, load, set_changes, table
 
 #: the spectra of a streamed run are taken over its last seconds (the whole run is on disk)
 _STREAM_SPECTRUM_S = 10.0
@@ -220,9 +220,7 @@ def cmd_bench(args) -> None:
 
         cmd_bench_sweep(args)
         return
-    from ..config.paths import parse_assignment
-
-    changes = dict(parse_assignment(s) for s in (getattr(args, "set", None) or []))
+    changes = set_changes(args)
     contact = None
     if args.contact:
         from ..model import load_model

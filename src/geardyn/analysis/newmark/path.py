@@ -123,6 +123,16 @@ def _estimate(system: LowRankSystem) -> _Costs:
     return _Costs(block, modal, 4.0 * rr, 10.0 * n**3, n, U.shape[1], reason)
 
 
+def _times(c: _Costs, n_steps: int, n_records: int, n_record_dofs: int) -> tuple[float, ...]:
+    """Estimated seconds of the block and the modal run, and of the modal path's eigh (counted even
+    when cached: the same run, the same choice)."""
+    once = c.modal_once / _RATE_EIGH
+    records = n_records * c.n_modes * (c.modal_record_mode + 6.0 * n_record_dofs) / _RATE_MODAL
+    t_block = n_steps * c.block_step / _RATE_BLOCK
+    t_modal = n_steps * c.modal_step / _RATE_MODAL + records + once
+    return t_block, t_modal, once
+
+
 def choose_path(
     system: LowRankSystem,
     n_steps: int,
@@ -157,11 +167,7 @@ def choose_path(
     if modal_cutoff_hz is not None:
         return "modal", f"modal: truncation at modal_cutoff_hz={modal_cutoff_hz:g} requested"
     d = system.n_dofs if n_record_dofs is None else n_record_dofs
-    n_rec = n_steps // record_every + 1
-    once = c.modal_once / _RATE_EIGH  # counted even when cached: the same run, the same choice
-    records = n_rec * c.n_modes * (c.modal_record_mode + 6.0 * d) / _RATE_MODAL
-    t_block = n_steps * c.block_step / _RATE_BLOCK
-    t_modal = n_steps * c.modal_step / _RATE_MODAL + records + once
+    t_block, t_modal, once = _times(c, n_steps, n_steps // record_every + 1, d)
     est = (
         f"estimated {t_block:.3g} s block ({c.block_step / 1e3:.3g} kflop/step) vs {t_modal:.3g} s "
         f"modal ({c.modal_step / 1e3:.3g} kflop/step, {c.n_damper_terms} damper terms"
@@ -177,8 +183,6 @@ def estimated_seconds(system: LowRankSystem, n_steps: int) -> float:
     from the cost model above; within about 2x of the measured time on the DDS preset)."""
     if n_steps <= 0:
         return 0.0
-    path, _ = choose_path(system, n_steps, record_every=max(n_steps, 1), n_record_dofs=0)
-    c = _costs(system)
-    if path == "modal":
-        return n_steps * c.modal_step / _RATE_MODAL + c.modal_once / _RATE_EIGH
-    return n_steps * c.block_step / _RATE_BLOCK
+    path, _ = choose_path(system, n_steps, record_every=n_steps, n_record_dofs=0)
+    t_block, t_modal, _ = _times(_costs(system), n_steps, 2, 0)
+    return t_modal if path == "modal" else t_block
