@@ -234,7 +234,7 @@ def test_modal_basis_is_cached_per_matrices() -> None:
 @pytest.mark.parametrize(
     ("kwargs", "match"),
     [
-        ({"path": "fast"}, r"path must be one of 'auto', 'block', 'modal', got 'fast'"),
+        ({"path": "fast"}, r"path must be one of 'auto', 'block', 'modal', 'state', got 'fast'"),
         ({"path": None}, r"path must be one of .* got None"),
         ({"modal_cutoff_hz": -5.0}, r"modal_cutoff_hz must be a finite positive frequency"),
         ({"modal_cutoff_hz": "high"}, r"modal_cutoff_hz must be a frequency in Hz"),

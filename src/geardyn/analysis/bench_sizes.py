@@ -4,7 +4,9 @@
 For every model (one row):
 
 * ``steps_per_s`` of each path of :func:`~geardyn.analysis.newmark.integrate` (``block``: the
-  split :math:`A_0` with the Woodbury correction; ``modal`` when the installed integrator has it),
+  split :math:`A_0` with the Woodbury correction; ``modal``: the undamped modal basis with damper
+  terms; ``state``: the recursion diagonalised in state space; the last two when the installed
+  integrator has them),
   one thread, no records. The call's set-up (splitting, factorisation, eigen-decomposition) is
   timed apart (``setup_s``: best of ``repeats`` one-step calls) and taken off, so the rate is the
   step loop's: :math:`n / (t_n - t_{setup})` (:func:`_loop_rate`) with :math:`n` chosen for about
@@ -72,10 +74,10 @@ Progress = Callable[[int, int], None]
 
 
 def available_paths() -> list[str]:
-    """The integrator's paths: ``block`` always; ``modal`` when :func:`~.newmark.integrate` takes
-    a ``path`` keyword (the modal basis path of issue 13)."""
+    """The integrator's paths: ``block`` always; the others of :data:`~.newmark.PATHS` (``modal``,
+    ``state``: issue 13) when :func:`~.newmark.integrate` takes a ``path`` keyword."""
     if "path" in inspect.signature(nm.integrate).parameters:
-        return ["block", "modal"]
+        return [p for p in getattr(nm, "PATHS", ("auto", "block", "modal")) if p != "auto"]
     return ["block"]
 
 
@@ -89,7 +91,7 @@ def _auto_path(lrs, dt: float, n_steps: int) -> tuple[str, str]:
     if available_paths() == ["block"]:
         return "block", "block: the only path of this integrator"
     if hasattr(nm, "choose_path"):
-        return nm.choose_path(lrs, n_steps, record_every=n_steps, n_record_dofs=0)
+        return nm.choose_path(lrs, n_steps, record_every=n_steps, n_record_dofs=0, dt=dt)
     res = nm.integrate(lrs, dt=dt, n_steps=n_steps, record_every=n_steps, record_dofs=[])
     return str(res.path), str(getattr(res, "path_reason", ""))
 

@@ -117,15 +117,18 @@ def integrate(
     contact_window : (int, int), optional
         Steps ``[first, stop)`` over which the contact is counted (:attr:`NewmarkResult.contact`);
         default the steps taken, 1 .. n_steps (step 0 is the initial state).
-    path : {"auto", "block", "modal"}
+    path : {"auto", "block", "modal", "state"}
         ``"block"``: the block factorisation of :math:`A_0` above. ``"modal"``: the modal basis
         (:mod:`.modal_basis`): :math:`K_0\\Phi = M\\Phi\\Lambda` is solved once (cached per system), so
         that in :math:`x = \\Phi\\eta` the constant part is diagonal and each step is a diagonal update
         plus the rank-*r* Woodbury correction with dense :math:`\\Phi^T G`; the non-proportional part of
-        :math:`C_0` becomes extra rank-one damping terms. Newmark is invariant under the change of
-        basis, so with all modes the result equals the block path's to roundoff. ``"auto"`` (default)
-        takes the cheaper by the cost model of :func:`~.path.choose_path`; the result says which
-        (:attr:`NewmarkResult.path`, :attr:`NewmarkResult.path_reason`).
+        :math:`C_0` becomes extra rank-one damping terms. ``"state"``: the Newmark recursion of the mean
+        system diagonalised once in state space (:mod:`.state_basis`): each step is a 2 x 2-block
+        update and two products of :math:`2n \\times r`, whatever the damping (no damping terms; linear
+        terms only). Newmark is invariant under the change of basis, so with all modes both give the
+        block path's result to roundoff. ``"auto"`` (default) takes the cheapest by the cost model of
+        :func:`~.path.choose_path`; the result says which (:attr:`NewmarkResult.path`,
+        :attr:`NewmarkResult.path_reason`).
     modal_cutoff_hz : float, optional
         Keep only the modes of natural frequency <= this [Hz] (modal truncation; implies the modal
         path). Default None: all modes, exact. The a-priori error bound is in
@@ -143,11 +146,17 @@ def integrate(
     """
     start = time.perf_counter()
     dofs, n_rec = _plan(dt, n_steps, record_every, record_dofs, t0, system.n_dofs)
-    chosen, reason = _resolve_path(system, path, modal_cutoff_hz, n_steps, record_every, dofs)
+    chosen, reason = _resolve_path(
+        system, path, modal_cutoff_hz, n_steps, record_every, dofs, dt, scheme
+    )
     if chosen == "modal":
         from .modal_run import integrate_modal
 
         return integrate_modal(system, **_modal_kw(locals(), dofs, reason, start))
+    if chosen == "state":
+        from .state_run import run_state
+
+        return run_state([system], False, **_modal_kw(locals(), dofs, reason, start))[0]
     st = _structure(system, scheme, dt)
     x, v, a = _initial_state(system, x0, v0, t0)
     state = [np.ascontiguousarray(arr[st.perm]) for arr in (x, v, a)]
@@ -202,14 +211,28 @@ def _resolve_path(
     n_steps: int,
     record_every: int,
     dofs: np.ndarray,
+    dt: float,
+    scheme: Newmark,
+    systems: Sequence[LowRankSystem] = (),
 ) -> tuple[str, str]:
-    """The path that runs (``"block"`` or ``"modal"``) and why; ValueError for a bad ``path`` or a
-    modal path that does not apply to the system."""
+    """The path that runs (``"block"``, ``"modal"`` or ``"state"``) and why; ValueError for a bad
+    ``path``. A batch whose cases differ in what the state path shares (:func:`.state_run.check_state`)
+    does not take it automatically."""
     check_path(path, modal_cutoff_hz)
     if path == "auto":
         if modal_cutoff_hz is not None:
             return "modal", f"modal: truncation at modal_cutoff_hz={modal_cutoff_hz:g} requested"
-        return choose_path(system, n_steps, record_every=record_every, n_record_dofs=int(dofs.size))
+        chosen, reason = choose_path(
+            system, n_steps, record_every=record_every, n_record_dofs=int(dofs.size), dt=dt,
+            scheme=scheme,
+        )
+        if chosen == "state" and len(systems) > 1:
+            from .state_run import check_state
+
+            why = check_state(systems)
+            if why:
+                return "block", f"block: {why}; {reason}"
+        return chosen, reason
     return path, f"{path}: requested (path={path!r})"
 
 
@@ -317,11 +340,19 @@ def integrate_batch(
     base = systems[0]
     n_cases = len(systems)
     dofs, n_rec = _plan(dt, n_steps, record_every, record_dofs, t0, base.n_dofs)
-    chosen, reason = _resolve_path(base, path, modal_cutoff_hz, n_steps, record_every, dofs)
+    chosen, reason = _resolve_path(
+        base, path, modal_cutoff_hz, n_steps, record_every, dofs, dt, scheme, systems
+    )
     if chosen == "modal":
         from .modal_run import integrate_modal_batch
 
         return integrate_modal_batch(systems, **_modal_kw(locals(), dofs, reason, start))
+    if chosen == "state":
+        from .state_run import run_state
+
+        kw = _modal_kw(locals(), dofs, reason, start)
+        kw["x0"], kw["v0"] = _initial_batch("x0", x0, n_cases), _initial_batch("v0", v0, n_cases)
+        return run_state(systems, True, **kw, lanes=lanes)
     st = _structure(base, scheme, dt)
     x0s = _initial_batch("x0", x0, n_cases)
     v0s = _initial_batch("v0", v0, n_cases)

@@ -1,5 +1,7 @@
-"""The choice between the two paths of the fast integrator: ``"block"`` (:mod:`.factor`, the block
-split of :math:`A_0`) and ``"modal"`` (:mod:`.modal_basis`, the constant part diagonalised once).
+"""The choice between the three paths of the fast integrator: ``"block"`` (:mod:`.factor`, the block
+split of :math:`A_0`), ``"modal"`` (:mod:`.modal_basis`, the undamped modes of the constant part)
+and ``"state"`` (:mod:`.state_basis`, the Newmark recursion of the mean system diagonalised in state
+space).
 
 The rule of ``path="auto"`` (:func:`choose_path`) is a cost model: an estimate of the run time of each
 path, from its floating-point operations per step and a measured rate, plus the one-off work.
@@ -14,13 +16,20 @@ path, from its floating-point operations per step and a measured rate, plus the 
   :mod:`.modal_kernel`); per record :math:`(6 d + 4 r') m` to take the records back to
   *d* recorded DOFs; once, the eigen-decomposition :math:`\\approx 10 n^3` (counted even when the
   basis is cached, so that the same run always takes the same path).
-* The flops become seconds with the rates :data:`_RATE_BLOCK`, :data:`_RATE_MODAL` (measured on the
-  DDS preset refined 1x-8x, both DOF models, one thread); "modal" is taken when its estimate is below
-  :data:`_MARGIN` times the block one (a margin for the error of the estimate, in favour of the
-  established path).
+* **state** (per step): :math:`8 n r + 12 n + 2r^3/3 + 4 r^2 + 40 r` (two products of
+  :math:`2n \times r`, the 2 x 2 blocks, the r x r solve, the tables); per record
+  :math:`4 n (3 d + 3 r)` (the records taken back from the state, :mod:`.state_run`); once, the
+  eigen-decomposition of the 2n x 2n recursion and its set-up, :math:`\approx 212 n^3`.
+* The flops become seconds with the rates :data:`_RATE_BLOCK`, :data:`_RATE_MODAL`,
+  :data:`_RATE_STATE` (measured on the DDS preset refined 1x-8x, both DOF models, one thread); a
+  newer path is taken when its estimate is below :data:`_MARGIN` times that of the block path (a
+  margin for the error of the estimate, in favour of the established path), the cheaper of the two
+  when both are.
 
-The modal path is never chosen for a system it does not apply to (contact laws, non-symmetric
-:math:`K_0` or :math:`C_0`, non-proportional damping of rank above n/2), and the reason says why."""
+The modal and state paths are never chosen for a system they do not apply to (contact laws; for
+modal non-symmetric :math:`K_0` or :math:`C_0`, non-proportional damping of rank above n/2; for
+state an ill-conditioned eigenvector basis, checked when ``dt`` is given), and the reason says
+why."""
 
 from __future__ import annotations
 
@@ -35,7 +44,7 @@ from .modal_basis import _key, damping_split
 from .system import LowRankSystem
 
 #: The values of the ``path`` keyword of :func:`~.integrate.integrate`.
-PATHS = ("auto", "block", "modal")
+PATHS = ("auto", "block", "modal", "state")
 
 
 def check_path(path: object, modal_cutoff_hz: object) -> None:
@@ -53,16 +62,20 @@ def check_path(path: object, modal_cutoff_hz: object) -> None:
         raise ValueError(
             f"modal_cutoff_hz must be a finite positive frequency [Hz], got {modal_cutoff_hz!r}"
         )
-    if path == "block":
+    if path in ("block", "state"):
         raise ValueError(
             f"modal_cutoff_hz={modal_cutoff_hz!r} truncates the modal basis: it needs path='modal' or "
-            "'auto', not path='block'"
+            f"'auto', not path={path!r}"
         )
 
 
 #: Sustained rates [flop/s] of the compiled loops, block and modal path (one thread).
 _RATE_BLOCK = 8.0e9
 _RATE_MODAL = 6.0e9
+_RATE_STATE = 8.0e9
+#: Rate [flop/s] of the state path's one-off eigen-decomposition and set-up (LAPACK, 212 n^3 flops;
+#: measured 0.7-2.2e10 for 2n = 200-1,400).
+_RATE_EIG = 1.0e10
 #: Rate [flop/s] of the eigen-decomposition (LAPACK, 10 n^3 flops).
 _RATE_EIGH = 2.0e9
 #: Cost factor of block mat-vecs whose matrices exceed the caches: measured on the DDS preset, none at
@@ -81,6 +94,10 @@ class _Costs:
     modal_step: float
     modal_record_mode: float  # per record and per mode: 4 r' (+ 6 per recorded DOF)
     modal_once: float
+    state_step: float
+    state_record: float  # per record: 4 n (3 d + 3 r) without the 3 d part
+    state_record_dof: float  # per record and recorded DOF: 12 n
+    state_once: float
     n_modes: int
     n_damper_terms: int
     not_modal: str
@@ -120,17 +137,36 @@ def _estimate(system: LowRankSystem) -> _Costs:
     p = U.shape[1]
     rr = r + p
     modal = 6.0 * n * rr + r**3 / 3.0 + 4.0 * r * p + p**2 + 2.0 * rr**2 + 12.0 * n
-    return _Costs(block, modal, 4.0 * rr, 10.0 * n**3, n, U.shape[1], reason)
+    state = 8.0 * n * r + 12.0 * n + 2.0 * r**3 / 3.0 + 4.0 * r**2 + 40.0 * r
+    return _Costs(
+        block, modal, 4.0 * rr, 10.0 * n**3, state, 12.0 * n * r, 12.0 * n, 212.0 * n**3, n,
+        U.shape[1], reason,
+    )
 
 
-def _times(c: _Costs, n_steps: int, n_records: int, n_record_dofs: int) -> tuple[float, ...]:
-    """Estimated seconds of the block and the modal run, and of the modal path's eigh (counted even
-    when cached: the same run, the same choice)."""
-    once = c.modal_once / _RATE_EIGH
-    records = n_records * c.n_modes * (c.modal_record_mode + 6.0 * n_record_dofs) / _RATE_MODAL
-    t_block = n_steps * c.block_step / _RATE_BLOCK
-    t_modal = n_steps * c.modal_step / _RATE_MODAL + records + once
-    return t_block, t_modal, once
+def _times(c: _Costs, n_steps: int, n_records: int, n_record_dofs: int) -> dict[str, float]:
+    """Estimated seconds of the run on each path (the one-off decompositions counted even when
+    cached: the same run, the same choice)."""
+    modal_records = n_records * c.n_modes * (c.modal_record_mode + 6.0 * n_record_dofs)
+    state_records = n_records * (c.state_record + c.state_record_dof * n_record_dofs)
+    return {
+        "block": n_steps * c.block_step / _RATE_BLOCK,
+        "modal": (n_steps * c.modal_step + modal_records) / _RATE_MODAL + c.modal_once / _RATE_EIGH,
+        "state": (n_steps * c.state_step + state_records) / _RATE_STATE + c.state_once / _RATE_EIG,
+    }
+
+
+def _state_reason(system: LowRankSystem, dt: float | None, scheme) -> str:  # noqa: ANN001
+    """Why the state path does not apply ("" when it does, or when ``dt`` is not given)."""
+    from .state_run import check_state
+
+    reason = check_state([system])
+    if reason or dt is None:
+        return reason
+    from .scheme import Newmark
+    from .state_basis import state_basis
+
+    return state_basis(system, scheme or Newmark(), dt).reason
 
 
 def choose_path(
@@ -140,6 +176,8 @@ def choose_path(
     record_every: int = 1,
     n_record_dofs: int | None = None,
     modal_cutoff_hz: float | None = None,
+    dt: float | None = None,
+    scheme=None,  # noqa: ANN001
 ) -> tuple[str, str]:
     """The path ``path="auto"`` takes for this run, and why (one line, for the CLI to print).
 
@@ -147,35 +185,49 @@ def choose_path(
     ----------
     system : LowRankSystem
     n_steps : int
-        Steps of the run (the one-off eigen-decomposition is spread over them).
+        Steps of the run (the one-off eigen-decompositions are spread over them).
     record_every, n_record_dofs : int
-        The recording of the run (default every step, all DOFs): the modal path pays for taking the
-        records back from the modes.
+        The recording of the run (default every step, all DOFs): the modal and state paths pay for
+        taking the records back from their bases.
     modal_cutoff_hz : float, optional
         A truncation: the modal path is then required (``"modal"`` when it applies).
+    dt : float, optional
+        The time step [s] and ``scheme`` (default :class:`~.scheme.Newmark`): when given, the state
+        path is taken only if its basis is well conditioned (computed, and cached for the run);
+        without them that is assumed.
 
     Returns
     -------
     (path, reason) : (str, str)
-        ``"block"`` or ``"modal"``; the reason quotes the estimates (module docstring).
+        ``"block"``, ``"modal"`` or ``"state"``; the reason quotes the estimates (module docstring).
     """
     if system.has_contact:
-        return "block", "block: the modal path does not support contact laws"
+        return "block", "block: the modal and state paths do not support contact laws"
     c = _costs(system)
-    if c.not_modal:
-        return "block", f"block: the modal path does not apply ({c.not_modal})"
     if modal_cutoff_hz is not None:
+        if c.not_modal:
+            return "block", f"block: the modal path does not apply ({c.not_modal})"
         return "modal", f"modal: truncation at modal_cutoff_hz={modal_cutoff_hz:g} requested"
     d = system.n_dofs if n_record_dofs is None else n_record_dofs
-    t_block, t_modal, once = _times(c, n_steps, n_steps // record_every + 1, d)
+    t = _times(c, n_steps, n_steps // record_every + 1, d)
     est = (
-        f"estimated {t_block:.3g} s block ({c.block_step / 1e3:.3g} kflop/step) vs {t_modal:.3g} s "
-        f"modal ({c.modal_step / 1e3:.3g} kflop/step, {c.n_damper_terms} damper terms"
-        + f", eigh {once:.2g} s)"
+        f"estimated {t['block']:.3g} s block ({c.block_step / 1e3:.3g} kflop/step), "
+        f"{t['modal']:.3g} s modal ({c.modal_step / 1e3:.3g} kflop/step, {c.n_damper_terms} damper "
+        f"terms), {t['state']:.3g} s state ({c.state_step / 1e3:.3g} kflop/step)"
     )
-    if t_modal < _MARGIN * t_block:
-        return "modal", f"modal: {est}"
-    return "block", f"block: {est}"
+    candidates = [p for p in ("state", "modal") if t[p] < _MARGIN * t["block"]]
+    notes = []
+    if c.not_modal:
+        if "modal" in candidates:
+            candidates.remove("modal")
+        notes.append(f"the modal path does not apply ({c.not_modal})")
+    if "state" in candidates and min(candidates, key=t.get) == "state":
+        why = _state_reason(system, dt, scheme)
+        if why:
+            candidates.remove("state")
+            notes.append(f"the state path does not apply ({why})")
+    path = min(candidates, key=t.get) if candidates else "block"
+    return path, f"{path}: {est}" + "".join(f"; {note}" for note in notes)
 
 
 def estimated_seconds(system: LowRankSystem, n_steps: int) -> float:
@@ -184,5 +236,4 @@ def estimated_seconds(system: LowRankSystem, n_steps: int) -> float:
     if n_steps <= 0:
         return 0.0
     path, _ = choose_path(system, n_steps, record_every=n_steps, n_record_dofs=0)
-    t_block, t_modal, _ = _times(_costs(system), n_steps, 2, 0)
-    return t_modal if path == "modal" else t_block
+    return _times(_costs(system), n_steps, 2, 0)[path]
