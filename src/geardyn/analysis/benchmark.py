@@ -86,6 +86,7 @@ def run_benchmark(
         "reference_steps_per_s": d["reference_steps_per_s"],
         "ratio": d["ratio"],
         "max_rel_diff": d["max_rel_diff"],
+        "path": d["path"],
         "threads": 1,
     }
 

@@ -242,7 +242,8 @@ def cmd_bench(args) -> None:
         return
     text = (
         f"{d['model']}: {d['n_dofs']} DOFs, {d['n_terms']} low-rank terms, dt = {d['dt_s']:.3g} s\n"
-        f"fast Newmark:      {d['steps_per_s']:,.0f} steps/s ({d['steps']} steps, 1 thread)\n"
+        f"fast Newmark:      {d['steps_per_s']:,.0f} steps/s ({d['steps']} steps, 1 thread, "
+        f"{d['path']} path, every DOF recorded every 10 steps)\n"
         f"reference Newmark: {d['reference_steps_per_s']:,.0f} steps/s ({d['reference_steps']} steps, dense rebuild + solve)\n"
         f"ratio:             {d['ratio']:.1f}x\n"
         f"max_rel_diff:      {d['max_rel_diff']:.2e} (same {d['reference_steps']} steps)"

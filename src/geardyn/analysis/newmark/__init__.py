@@ -35,6 +35,11 @@ Three entry points share the same Newmark scheme (:class:`Newmark`) and the same
   the rank-*r* correction with the Sherman--Morrison--Woodbury identity (Woodbury 1950; Golub & Van Loan,
   *Matrix Computations*, 4th ed., 2013, §2.1.4): only block mat-vecs, :math:`O(nr)` work and a small
   :math:`r\\times r` factorisation per step, in a loop compiled with numba.
+  Two other paths give the same result in another basis (``path=``, chosen by a cost model with
+  ``"auto"``): ``"modal"``, the undamped modes of the constant part (:mod:`.modal_basis`), and
+  ``"state"``, the Newmark recursion of the mean system diagonalised in state space
+  (:mod:`.state_basis`): a 2 x 2-block update and two products of :math:`2n \\times r` per step,
+  whatever the damping.
 * :func:`integrate_batch` -- several operating points sharing :math:`M, C_0, K_0, G` (a speed sweep) in
   one compiled call, parallel over the cases; with linear terms, eight cases at a time in SIMD lanes.
 * :func:`integrate_reference` -- the plain algorithm in numpy: rebuild :math:`K(t)`, :math:`C`, form
@@ -57,7 +62,9 @@ A. George, J. W. H. Liu, "The evolution of the minimum degree ordering algorithm
 # L D L^T pattern), `kernel` (the compiled step loop and its argument layout), `contact` (the contact
 # laws, their states and counts), `contact_kernel` (the compiled step loop with contact states),
 # `lanes`, `lanes_ops`, `lanes_tuples` (the batch step loop with the cases in SIMD lanes) and
-# `lanes_driver` (when it applies, padding, compiling it with the SLP vectoriser),
+# `lanes_driver` (when it applies, padding, compiling it with the SLP vectoriser), `modal_basis`,
+# `modal_kernel`, `modal_run` (the modal path), `state_basis`, `state_kernel`, `state_lanes`,
+# `state_run` (the state path), `path` (the cost model of path="auto"),
 # `integrate` (the fast drivers: validation, chunking, records), `reference` (the plain integrator
 # and the benchmark) and `reference_contact` (its Newton-Raphson version for contact laws).
 

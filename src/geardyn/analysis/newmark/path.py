@@ -17,9 +17,10 @@ path, from its floating-point operations per step and a measured rate, plus the 
   *d* recorded DOFs; once, the eigen-decomposition :math:`\\approx 10 n^3` (counted even when the
   basis is cached, so that the same run always takes the same path).
 * **state** (per step): :math:`8 n r + 12 n + 2r^3/3 + 4 r^2 + 40 r` (two products of
-  :math:`2n \times r`, the 2 x 2 blocks, the r x r solve, the tables); per record
-  :math:`4 n (3 d + 3 r)` (the records taken back from the state, :mod:`.state_run`); once, the
-  eigen-decomposition of the 2n x 2n recursion and its set-up, :math:`\approx 212 n^3`.
+  :math:`2n \\times r`, the 2 x 2 blocks, the r x r solve, the tables); per record
+  :math:`4 n (3 d + 3 r) + 200 r` (the records taken back from the state, :mod:`.state_run`, at
+  :data:`_RATE_STATE_RECORDS`); once, the eigen-decomposition of the 2n x 2n recursion and its
+  set-up, :math:`\\approx 212 n^3`.
 * The flops become seconds with the rates :data:`_RATE_BLOCK`, :data:`_RATE_MODAL`,
   :data:`_RATE_STATE` (measured on the DDS preset refined 1x-8x, both DOF models, one thread); a
   newer path is taken when its estimate is below :data:`_MARGIN` times that of the block path (a
@@ -72,12 +73,15 @@ def check_path(path: object, modal_cutoff_hz: object) -> None:
 #: Sustained rates [flop/s] of the compiled loops, block and modal path (one thread).
 _RATE_BLOCK = 8.0e9
 _RATE_MODAL = 6.0e9
-_RATE_STATE = 8.0e9
+_RATE_STATE = 1.2e10
+#: Rate [flop/s] of the state path's records taken back from the state (numpy products and table
+#: evaluations per chunk: measured about 3x slower per flop than the kernel, 16 cases, 17 DOFs).
+_RATE_STATE_RECORDS = 4.0e9
 #: Rate [flop/s] of the state path's one-off eigen-decomposition and set-up (LAPACK, 212 n^3 flops;
-#: measured 0.7-2.2e10 for 2n = 200-1,400).
-_RATE_EIG = 1.0e10
+#: measured 1.5-1.9e10 for n = 361-1,179).
+_RATE_EIG = 1.5e10
 #: Rate [flop/s] of the eigen-decomposition (LAPACK, 10 n^3 flops).
-_RATE_EIGH = 2.0e9
+_RATE_EIGH = 1.0e10
 #: Cost factor of block mat-vecs whose matrices exceed the caches: measured on the DDS preset, none at
 #: 3.7 MB of block matrices (8x thesis, 4x full), about 3x at 14 MB (8x full).
 _OUT_OF_CACHE = 3.0
@@ -95,7 +99,7 @@ class _Costs:
     modal_record_mode: float  # per record and per mode: 4 r' (+ 6 per recorded DOF)
     modal_once: float
     state_step: float
-    state_record: float  # per record: 4 n (3 d + 3 r) without the 3 d part
+    state_record: float  # per record: 4 n (3 d + 3 r) + 200 r without the 3 d part
     state_record_dof: float  # per record and recorded DOF: 12 n
     state_once: float
     n_modes: int
@@ -139,8 +143,8 @@ def _estimate(system: LowRankSystem) -> _Costs:
     modal = 6.0 * n * rr + r**3 / 3.0 + 4.0 * r * p + p**2 + 2.0 * rr**2 + 12.0 * n
     state = 8.0 * n * r + 12.0 * n + 2.0 * r**3 / 3.0 + 4.0 * r**2 + 40.0 * r
     return _Costs(
-        block, modal, 4.0 * rr, 10.0 * n**3, state, 12.0 * n * r, 12.0 * n, 212.0 * n**3, n,
-        U.shape[1], reason,
+        block, modal, 4.0 * rr, 10.0 * n**3, state, 12.0 * n * r + 200.0 * r, 12.0 * n,
+        212.0 * n**3, n, U.shape[1], reason,
     )
 
 
@@ -149,6 +153,7 @@ def _times(c: _Costs, n_steps: int, n_records: int, n_record_dofs: int) -> dict[
     cached: the same run, the same choice)."""
     modal_records = n_records * c.n_modes * (c.modal_record_mode + 6.0 * n_record_dofs)
     state_records = n_records * (c.state_record + c.state_record_dof * n_record_dofs)
+    state_records *= _RATE_STATE / _RATE_STATE_RECORDS
     return {
         "block": n_steps * c.block_step / _RATE_BLOCK,
         "modal": (n_steps * c.modal_step + modal_records) / _RATE_MODAL + c.modal_once / _RATE_EIGH,

@@ -119,17 +119,19 @@ def benchmark(
     Returns
     -------
     dict
-        ``steps_per_s``, ``reference_steps_per_s``, ``ratio``, ``max_rel_diff``, and the context:
+        ``steps_per_s``, ``reference_steps_per_s``, ``ratio``, ``max_rel_diff``, ``path`` (the one
+        ``path="auto"`` took for the timed runs), and the context:
         ``n_dofs``, ``n_terms``, ``n_blocks``, ``n_steps``, ``n_steps_reference``, ``dt``,
         ``numba_threads``.
     """
     if not isinstance(repeat, int) or repeat < 1:
         raise ValueError(f"repeat must be a positive integer, got {repeat!r}")
     integrate(system, dt=dt, n_steps=2, scheme=scheme)  # compile
-    fast_wall = min(
-        integrate(system, dt=dt, n_steps=n_steps, scheme=scheme, record_every=record_every).wall_s
+    fast_runs = [
+        integrate(system, dt=dt, n_steps=n_steps, scheme=scheme, record_every=record_every)
         for _ in range(repeat)
-    )
+    ]
+    fast_wall = min(res.wall_s for res in fast_runs)
     refs = [
         integrate_reference(system, dt=dt, n_steps=n_steps_reference, scheme=scheme)
         for _ in range(repeat)
@@ -144,6 +146,7 @@ def benchmark(
         "reference_steps_per_s": reference_steps_per_s,
         "ratio": steps_per_s / reference_steps_per_s,
         "max_rel_diff": max_rel_diff,
+        "path": fast_runs[0].path,
         "n_dofs": system.n_dofs,
         "n_terms": system.n_terms,
         "n_blocks": _structure(system, scheme, dt).n_blocks,

@@ -177,9 +177,8 @@ def _build(system: LowRankSystem, scheme: Newmark, dt: float, kref: np.ndarray) 
     Ts = (T * scale[:, None]) / scale[None, :]
     lam, V = scipy.linalg.eig(Ts, check_finite=False)
     Wr, blocks = _real_form(lam, V)
-    condition = float(np.linalg.cond(Wr))
     W = Wr / scale[:, None]
-    Winv = np.linalg.solve(Wr, np.diag(scale)) if np.isfinite(condition) else np.zeros_like(W)
+    Winv, condition = _inverse(Wr, scale)
     L = _block_matrix(blocks)
     rec = np.linalg.norm(W @ L @ Winv - T) / max(np.linalg.norm(T), 1e-300)
     reason = ""
@@ -215,6 +214,18 @@ def _build(system: LowRankSystem, scheme: Newmark, dt: float, kref: np.ndarray) 
         condition=condition,
         reason=reason,
     )
+
+
+def _inverse(Wr: np.ndarray, scale: np.ndarray) -> tuple[np.ndarray, float]:
+    """:math:`W^{-1}` (of ``W = Wr / scale``) and the 1-norm condition number of ``Wr`` estimated
+    from its LU factors (LAPACK ``dgecon``, Higham 2002 §15.3; an SVD would cost more than the
+    eigen-decomposition); ``inf`` for a singular basis."""
+    lu, piv = scipy.linalg.lu_factor(Wr, check_finite=False)
+    anorm = float(np.max(np.sum(np.abs(Wr), axis=0)))
+    rcond, info = scipy.linalg.lapack.dgecon(lu, anorm, norm="1")
+    if info != 0 or not rcond > 0.0 or not np.all(np.isfinite(lu)):
+        return np.zeros_like(Wr), np.inf
+    return scipy.linalg.lu_solve((lu, piv), np.diag(scale), check_finite=False), float(1.0 / rcond)
 
 
 def _block_matrix(blocks: np.ndarray) -> np.ndarray:
