@@ -220,4 +220,9 @@ def test_time_estimate_scales_with_the_steps():
     lrs = to_low_rank(solve_static(load_model(PRESET), ste=False).system)
     one = estimated_seconds(lrs, 100_000)
     assert 0 < one < 10 and estimated_seconds(lrs, 0) == 0.0
-    assert estimated_seconds(lrs, 1_000_000) == pytest.approx(10 * one, rel=1e-12)
+    # a one-off set-up (the state path's basis) plus a cost per step: affine in the steps
+    e1, e2, e3 = (estimated_seconds(lrs, k * 1_000_000) for k in (1, 2, 3))
+    assert e1 > one and e3 - e2 == pytest.approx(e2 - e1, rel=1e-9) and e2 - e1 > 0
+    # the main run recorded at every step is priced with its records (there the block path runs)
+    recorded = estimated_seconds(lrs, 100_000, record_every=1, n_record_dofs=30)
+    assert recorded > one

@@ -113,14 +113,18 @@ def _check_first(model, system, lrs, grid, nodes, chans, writer, memory_budget, 
     plan = recording_plan(model, system, grid, nodes, chans)
     if writer is None:
         _check_budget(plan, grid, nodes, model, memory_budget)
-    _check_time(lrs, grid, time_budget_s)
+    _check_time(lrs, grid, time_budget_s, plan)
     return plan
 
 
-def _check_time(lrs, grid: TimeGrid, budget_s: float | None) -> None:
-    """Refuse, before any compute, a run whose integration is estimated over ``budget_s``."""
+def _check_time(lrs, grid: TimeGrid, budget_s: float | None, plan: RecordingPlan) -> None:
+    """Refuse, before any compute, a run whose integration is estimated over ``budget_s``: the
+    settle without records, then the main run recorded at every step (each on the path ``auto``
+    takes for it)."""
     steps = grid.n_settle_steps + grid.n_steps
-    need = nm.estimated_seconds(lrs, steps)
+    need = nm.estimated_seconds(lrs, plan.n_pre) + nm.estimated_seconds(
+        lrs, plan.n_main, record_every=1, n_record_dofs=len(plan.rec)
+    )
     if budget_s is not None and need > budget_s:
         raise ModelError(
             "time_budget_s",

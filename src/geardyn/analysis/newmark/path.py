@@ -235,10 +235,14 @@ def choose_path(
     return path, f"{path}: {est}" + "".join(f"; {note}" for note in notes)
 
 
-def estimated_seconds(system: LowRankSystem, n_steps: int) -> float:
+def estimated_seconds(
+    system: LowRankSystem, n_steps: int, *, record_every: int | None = None, n_record_dofs: int = 0
+) -> float:
     """Estimated wall time [s] of ``n_steps`` steps on the path ``"auto"`` would take (one thread,
-    from the cost model above; within about 2x of the measured time on the DDS preset)."""
+    from the cost model above; within about 2x of the measured time on the DDS preset). Default no
+    records; ``record_every`` and ``n_record_dofs`` as in :func:`choose_path`."""
     if n_steps <= 0:
         return 0.0
-    path, _ = choose_path(system, n_steps, record_every=n_steps, n_record_dofs=0)
-    return _times(_costs(system), n_steps, 2, 0)[path]
+    every = n_steps if record_every is None else record_every
+    path, _ = choose_path(system, n_steps, record_every=every, n_record_dofs=n_record_dofs)
+    return _times(_costs(system), n_steps, n_steps // every + 1, n_record_dofs)[path]
