@@ -6,6 +6,7 @@ batches per case and in SIMD lanes, streaming, its refusals and the choice of ``
 from __future__ import annotations
 
 import sys
+from copy import deepcopy
 from dataclasses import replace
 from pathlib import Path
 
@@ -138,8 +139,8 @@ def test_streamed_single_equals_in_memory() -> None:
     system = SYSTEMS["chains-negative-stiffness"]()
     kw = {**KW, **_start(system), "record_every": 3}
     whole = integrate(system, path="state", **kw)
-    chunks = []
-    integrate(system, path="state", sink=chunks.append, chunk_steps=50, **kw)
+    chunks = []  # a chunk's arrays may be views of a reused buffer: copied
+    integrate(system, path="state", sink=lambda c: chunks.append(deepcopy(c)), chunk_steps=50, **kw)
     assert [c.first for c in chunks][:3] == [0, 17, 33]  # 48 steps a chunk: 16 records each
     for field in FIELDS:  # the same kernel; the records' products differ in rounding only
         streamed = np.concatenate([getattr(c, field) for c in chunks])

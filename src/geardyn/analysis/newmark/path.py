@@ -18,9 +18,9 @@ path, from its floating-point operations per step and a measured rate, plus the 
   basis is cached, so that the same run always takes the same path).
 * **state** (per step): :math:`8 n r + 12 n + 2r^3/3 + 4 r^2 + 40 r` (two products of
   :math:`2n \\times r`, the 2 x 2 blocks, the r x r solve, the tables); per record
-  :math:`4 n (3 d + 3 r) + 200 r` (the records taken back from the state, :mod:`.state_run`, at
-  :data:`_RATE_STATE_RECORDS`); once, the eigen-decomposition of the 2n x 2n recursion and its
-  set-up, :math:`\\approx 212 n^3`.
+  :math:`4 n (3 d + 3 r) + 200 r` flops at :data:`_RATE_STATE_RECORDS` plus
+  :data:`_STATE_RECORD_S` (the records taken back from the state, :mod:`.state_run`); once, the
+  eigen-decomposition of the 2n x 2n recursion and its set-up, :math:`\\approx 212 n^3`.
 * The flops become seconds with the rates :data:`_RATE_BLOCK`, :data:`_RATE_MODAL`,
   :data:`_RATE_STATE` (measured on the DDS preset refined 1x-8x, both DOF models, one thread); a
   newer path is taken when its estimate is below :data:`_MARGIN` times that of the block path (a
@@ -74,9 +74,11 @@ def check_path(path: object, modal_cutoff_hz: object) -> None:
 _RATE_BLOCK = 8.0e9
 _RATE_MODAL = 6.0e9
 _RATE_STATE = 1.2e10
-#: Rate [flop/s] of the state path's records taken back from the state (numpy products and table
-#: evaluations per chunk: measured about 3x slower per flop than the kernel, 16 cases, 17 DOFs).
-_RATE_STATE_RECORDS = 4.0e9
+#: The state path's records taken back from the state (numpy, per chunk): a time per record plus
+#: their flops at this rate (measured on the DDS preset, 17 and 100 DOFs recorded: 2.0-2.6 and
+#: 4.7-5.4 us per record).
+_STATE_RECORD_S = 1.5e-6
+_RATE_STATE_RECORDS = 3.0e10
 #: Rate [flop/s] of the state path's one-off eigen-decomposition and set-up (LAPACK, 212 n^3 flops;
 #: measured 1.5-1.9e10 for n = 361-1,179).
 _RATE_EIG = 1.5e10
@@ -152,12 +154,13 @@ def _times(c: _Costs, n_steps: int, n_records: int, n_record_dofs: int) -> dict[
     """Estimated seconds of the run on each path (the one-off decompositions counted even when
     cached: the same run, the same choice)."""
     modal_records = n_records * c.n_modes * (c.modal_record_mode + 6.0 * n_record_dofs)
-    state_records = n_records * (c.state_record + c.state_record_dof * n_record_dofs)
-    state_records *= _RATE_STATE / _RATE_STATE_RECORDS
+    state_records = n_records * (
+        _STATE_RECORD_S + (c.state_record + c.state_record_dof * n_record_dofs) / _RATE_STATE_RECORDS
+    )
     return {
         "block": n_steps * c.block_step / _RATE_BLOCK,
         "modal": (n_steps * c.modal_step + modal_records) / _RATE_MODAL + c.modal_once / _RATE_EIGH,
-        "state": (n_steps * c.state_step + state_records) / _RATE_STATE + c.state_once / _RATE_EIG,
+        "state": n_steps * c.state_step / _RATE_STATE + state_records + c.state_once / _RATE_EIG,
     }
 
 

@@ -6,9 +6,10 @@ Layout. ``struct`` = (blocks, HT, Q, S, off, kref): the 2 x 2 blocks (4, n) of t
 ``case`` = (c, k_table, k_freq_hz, k_phase, e_table, edot_table, e_freq_hz, e_phase, cF): the
 `driver._CASE_FIELDS` of one system and its constant load :math:`W^{-1}(B_0 + B_1)F_0` (2n,).
 ``state`` = (zh, f): :math:`\\hat z` (2n,) and the terms' added force :math:`f'` (r,) of the current
-step, updated in place. ``rec`` = (rec_z, rec_f): record *i* (step ``i * rec_every``) stores
-:math:`\\hat z` and :math:`f'` in row ``i - rec_base`` of (n_buf, 2n) and (n_buf, r); the driver
-(:mod:`.state_run`) takes them back to the DOFs and the term quantities chunk by chunk.
+step, updated in place. ``rec`` = (rec_z, rec_f, rec_t): record *i* (step ``i * rec_every``) stores
+:math:`\\hat z`, :math:`f'` and the tables' values (k, e, edot) in row ``i - rec_base`` of
+(n_buf, 2n), (n_buf, r) and (n_buf, 3r); the driver (:mod:`.state_run`) takes them back to the DOFs
+and the term quantities chunk by chunk.
 """
 
 import numpy as np
@@ -172,6 +173,17 @@ def _jacobi(S_offT, s_diag, off, kref, kk, ee, eed, c, u, work, f):  # pragma: n
 
 
 @njit(cache=True)
+def _record_state(row, zh, f, kk, ee, eed, rec_z, rec_f, rec_t):  # pragma: no cover - compiled
+    r = f.shape[0]
+    rec_z[row, :] = zh
+    for j in range(r):
+        rec_f[row, j] = f[j]
+        rec_t[row, j] = kk[j]
+        rec_t[row, r + j] = ee[j]
+        rec_t[row, 2 * r + j] = eed[j]
+
+
+@njit(cache=True)
 def _advance_state(
     s_begin, s_end, t0, dt, struct, case, state, rec_every, rec, rec_base
 ):  # pragma: no cover - compiled
@@ -179,14 +191,14 @@ def _advance_state(
     blocks, HT, Q, S, off, kref, S_offT, s_diag = struct
     c, k_tab, k_freq, k_phase, e_tab, ed_tab, e_freq, e_phase, cF, has_e = case
     zh, f = state
-    rec_z, rec_f = rec
+    rec_z, rec_f, rec_t = rec
     r = f.shape[0]
     kk, ee, eed, u = np.empty(r), np.empty(r), np.empty(r), np.empty(r)
     work = np.empty((4, r))
     A = np.zeros((r, r))
     if s_begin == 0:
-        rec_z[0 - rec_base, :] = zh
-        rec_f[0 - rec_base, :] = f
+        _tables_at(t0, k_tab, k_freq, k_phase, e_tab, ed_tab, e_freq, e_phase, has_e, kk, ee, eed)
+        _record_state(0 - rec_base, zh, f, kk, ee, eed, rec_z, rec_f, rec_t)
     next_record = (s_begin // rec_every + 1) * rec_every
     for s in range(s_begin, s_end):
         t1 = t0 + (s + 1) * dt
@@ -199,9 +211,7 @@ def _advance_state(
                 _lu_solve(A, f, r)
         if s + 1 == next_record:
             next_record += rec_every
-            row = (s + 1) // rec_every - rec_base
-            rec_z[row, :] = zh
-            rec_f[row, :] = f
+            _record_state((s + 1) // rec_every - rec_base, zh, f, kk, ee, eed, rec_z, rec_f, rec_t)
 
 
 @njit(cache=True, parallel=True)
@@ -212,7 +222,7 @@ def _advance_state_batch(
     blocks, HT, Q, S, off, kref, S_offT, s_diag = struct
     c, k_tab, k_freq, k_phase, e_tab, ed_tab, e_freq, e_phase, cF, has_e = cases
     zh, f = state
-    rec_z, rec_f = rec
+    rec_z, rec_f, rec_t = rec
     for ic in prange(zh.shape[0]):
         case = (
             c[ic],
@@ -235,6 +245,6 @@ def _advance_state_batch(
             case,
             (zh[ic], f[ic]),
             rec_every,
-            (rec_z[ic], rec_f[ic]),
+            (rec_z[ic], rec_f[ic], rec_t[ic]),
             rec_base,
         )

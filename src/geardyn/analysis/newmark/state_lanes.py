@@ -226,12 +226,17 @@ def _direct_lanes(S, off, kref, kk, ee, eed, cl, u, A, scratch, f):  # pragma: n
 
 
 @njit(cache=True)
-def _record_state_lanes(c0, row, zh, f, rec_z, rec_f):  # pragma: no cover - compiled
+def _record_state_lanes(c0, row, zh, f, kk, ee, eed, rec):  # pragma: no cover - compiled
+    rec_z, rec_f, rec_t = rec
+    r = f.shape[0]
     for l in range(LANES):
         for i in range(zh.shape[0]):
             rec_z[c0 + l, row, i] = zh[i, l]
-        for j in range(f.shape[0]):
+        for j in range(r):
             rec_f[c0 + l, row, j] = f[j, l]
+            rec_t[c0 + l, row, j] = kk[j, l]
+            rec_t[c0 + l, row, r + j] = ee[j, l]
+            rec_t[c0 + l, row, 2 * r + j] = eed[j, l]
 
 
 @njit(cache=True, error_model="numpy")
@@ -243,7 +248,6 @@ def _advance_state_group(
     blocks, HT, Q, S, off, kref, S_offT, s_diag = struct
     c, k_tab, k_freq, k_phase, e_tab, ed_tab, e_freq, e_phase, cF_all, has_e = cases
     zh_all, f_all = state
-    rec_z, rec_f = rec
     m2 = zh_all.shape[1]
     r = f_all.shape[1]
     lane_terms = np.empty((4, r, LANES))
@@ -267,7 +271,8 @@ def _advance_state_group(
     _gather(cF_all, c0, cF)
     _gather(c, c0, cl)
     if s_begin == 0:
-        _record_state_lanes(c0, 0 - rec_base, zh, f, rec_z, rec_f)
+        _tables_lanes(t0, c0, tables, group_e, kk, ee, eed)
+        _record_state_lanes(c0, 0 - rec_base, zh, f, kk, ee, eed, rec)
     next_record = (s_begin // rec_every + 1) * rec_every
     for s in range(s_begin, s_end):
         _tables_lanes(t0 + (s + 1) * dt, c0, tables, group_e, kk, ee, eed)
@@ -278,7 +283,7 @@ def _advance_state_group(
             _direct_lanes(S, off, kref, kk, ee, eed, cl, u, A, scratch, f)
         if s + 1 == next_record:
             next_record += rec_every
-            _record_state_lanes(c0, (s + 1) // rec_every - rec_base, zh, f, rec_z, rec_f)
+            _record_state_lanes(c0, (s + 1) // rec_every - rec_base, zh, f, kk, ee, eed, rec)
     for l in range(LANES):
         for i in range(m2):
             zh_all[c0 + l, i] = zh[i, l]
@@ -294,7 +299,7 @@ def _advance_state_lanes(
     blocks, HT, Q, S, off, kref, S_offT, s_diag = struct
     c, k_tab, k_freq, k_phase, e_tab, ed_tab, e_freq, e_phase, cF, has_e = cases
     zh, f = state
-    rec_z, rec_f = rec
+    rec_z, rec_f, rec_t = rec
     for g in prange(zh.shape[0] // LANES):
         _advance_state_group(
             g * LANES,
@@ -306,6 +311,6 @@ def _advance_state_lanes(
             (c, k_tab, k_freq, k_phase, e_tab, ed_tab, e_freq, e_phase, cF, has_e),
             (zh, f),
             rec_every,
-            (rec_z, rec_f),
+            (rec_z, rec_f, rec_t),
             rec_base,
         )

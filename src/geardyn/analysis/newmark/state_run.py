@@ -1,12 +1,12 @@
 """The drivers of the ``"state"`` path behind ``integrate(..., path="state")`` and ``integrate_batch``.
 
 The cases run in the compiled kernel of :mod:`.state_kernel` on the basis of :mod:`.state_basis`. The
-kernel records :math:`\\hat z` and :math:`f'` only; each chunk of records is taken back to the
-recorded DOFs and to the term quantities by matrix products (:class:`_Back`):
+kernel records :math:`\\hat z`, :math:`f'` and the tables' values only; each chunk of records is
+taken back to the recorded DOFs and to the term quantities by one matrix product (:class:`_Back`):
 :math:`z = \\hat z - H_1 f'`, :math:`x = W_x z`, :math:`v = W_v z`,
 :math:`a = A_z z + A_f f' + M^{-1}F_0`, :math:`\\delta = Q_x z + e`, :math:`\\dot\\delta = Q_v z +
-\\dot e`, :math:`f = k\\delta + c\\dot\\delta` (the tables evaluated at the record times with the
-arithmetic of the kernel), so the result (or the user's sink) sees what the block path gives.
+\\dot e`, :math:`f = k\\delta + c\\dot\\delta`, so the result (or the user's sink) sees what the block
+path gives.
 """
 
 from __future__ import annotations
@@ -82,32 +82,39 @@ def _case(system: LowRankSystem, b: StateBasis) -> tuple:
 
 
 class _Back:
-    """The chunks of (zh, f') records back to the recorded DOFs and the term quantities; into the
-    result arrays ``out``, or on to the user's sink (a leading case axis for a batch)."""
+    """The chunks of (zh, f', tables) records back to the recorded DOFs and the term quantities, by
+    one product with the stacked maps :math:`[W_x; W_v; A_z; Q_x; Q_v]` per case; into the result
+    arrays ``out``, or on to the user's sink (a leading case axis for a batch)."""
 
     def __init__(self, b: StateBasis, systems, dofs: np.ndarray, out, sink, batch: bool) -> None:  # noqa: ANN001
-        n = b.n_dofs
+        n, d = b.n_dofs, dofs.size
         self.b, self.systems, self.out, self.sink, self.batch = b, systems, out, sink, batch
-        self.wx, self.wv = b.W[dofs].T, b.W[n + dofs].T
-        self.az, self.af = b.Az[dofs].T, b.Af[dofs].T
+        self.maps = np.ascontiguousarray(
+            np.concatenate([b.W[dofs], b.W[n + dofs], b.Az[dofs], b.Q, b.Qv]).T
+        )
+        self.h1_maps = b.H1T @ self.maps  # z = zh - H1 f': the product taken through the maps
+        self.d, self.af = d, b.Af[dofs].T
         self.a_const = [(b.Minv @ s.F0)[dofs] for s in systems]
 
-    def one(self, i: int, zh: np.ndarray, fp: np.ndarray, t: np.ndarray) -> tuple:
-        b, s = self.b, self.systems[i]
-        z = zh - fp @ b.H1T
-        k, e, edot = evaluate_terms(s, t)
-        delta = z @ b.Q.T + e
-        delta_dot = z @ b.Qv.T + edot
-        a = z @ self.az + fp @ self.af + self.a_const[i]
-        return z @ self.wx, z @ self.wv, a, delta, delta_dot, k, k * delta + s.c * delta_dot
+    def one(self, i: int, zh: np.ndarray, fp: np.ndarray, tables: np.ndarray) -> tuple:
+        d, r = self.d, self.b.S.shape[0]
+        c = self.systems[i].c
+        out = zh @ self.maps - fp @ self.h1_maps
+        k, e, edot = tables[:, :r], tables[:, r : 2 * r], tables[:, 2 * r :]
+        delta = out[:, 3 * d : 3 * d + r] + e
+        delta_dot = out[:, 3 * d + r :] + edot
+        a = out[:, 2 * d : 3 * d] + fp @ self.af + self.a_const[i]
+        return out[:, :d], out[:, d : 2 * d], a, delta, delta_dot, k, k * delta + c * delta_dot
 
-    def __call__(self, first: int, t: np.ndarray, rec_z: np.ndarray, rec_f: np.ndarray) -> None:
+    def __call__(self, first: int, t: np.ndarray, rec: tuple) -> None:
         rows = t.size  # (a padded batch of lanes has more cases than systems: those are dropped)
+        rec_z, rec_f, rec_t = rec
         if self.batch:
-            parts = [self.one(i, rec_z[i, :rows], rec_f[i, :rows], t) for i in range(len(self.systems))]
+            parts = [self.one(i, rec_z[i, :rows], rec_f[i, :rows], rec_t[i, :rows])
+                     for i in range(len(self.systems))]
             arrays = [np.stack([p[m] for p in parts]) for m in range(7)]
         else:
-            arrays = list(self.one(0, rec_z[:rows], rec_f[:rows], t))
+            arrays = list(self.one(0, rec_z[:rows], rec_f[:rows], rec_t[:rows]))
         if self.sink is not None:
             self.sink(RecordChunk(first, t, *arrays))
             return
@@ -138,19 +145,20 @@ def _stream_state(kernel, struct, case, state, lead, b, scheme, dt, n_steps, t0,
     """Run the kernel chunk by chunk; each chunk's records go through ``back``."""
     n_cases = lead[0] if lead else 1
     if chunk_steps is None:
-        rows = max(1, _BUFFER_DOUBLES // ((b.W.shape[0] + b.S.shape[0]) * n_cases))
+        rows = max(1, _BUFFER_DOUBLES // ((b.W.shape[0] + 4 * b.S.shape[0]) * n_cases))
         chunk_steps = min(8192 * record_every, rows * record_every)
     step = max(1, chunk_steps // record_every) * record_every
     n_buf = step // record_every + 1
-    rec_z = np.empty((*lead, n_buf, b.W.shape[0]))
-    rec_f = np.empty((*lead, n_buf, b.S.shape[0]))
+    r = b.S.shape[0]
+    rec = (np.empty((*lead, n_buf, b.W.shape[0])), np.empty((*lead, n_buf, r)),
+           np.empty((*lead, n_buf, 3 * r)))
     for s_begin in range(0, n_steps, step):
         s_end = min(s_begin + step, n_steps)
         first = 0 if s_begin == 0 else s_begin // record_every + 1
-        kernel(s_begin, s_end, float(t0), float(dt), struct, case, state, int(record_every),
-               (rec_z, rec_f), first)
+        kernel(s_begin, s_end, float(t0), float(dt), struct, case, state, int(record_every), rec,
+               first)
         n = s_end // record_every + 1 - first
-        back(first, t0 + (first + np.arange(n)) * record_every * dt, rec_z, rec_f)
+        back(first, t0 + (first + np.arange(n)) * record_every * dt, rec)
         if progress is not None:
             progress(s_end, n_steps)
 
