@@ -197,3 +197,22 @@ def test_auto_takes_state_on_the_dds_preset_without_records() -> None:
     assert fast.path == "state", fast.path_reason
     ref = integrate_reference(lrs, **kw)
     assert rel_diff(fast.force, ref.force) < 1e-9
+
+
+def test_a_short_settle_keeps_the_main_runs_path() -> None:
+    """A run's unrecorded settle takes another path than its recorded main part only when that saves
+    more than loading a second kernel costs (``KERNEL_LOAD_S``)."""
+    from geardyn.analysis.benchmark import preset_path
+    from geardyn.analysis.newmark.path import KERNEL_LOAD_S, estimated_seconds, phase_paths
+    from geardyn.analysis.static import solve_static
+    from geardyn.analysis.transient import to_low_rank
+    from geardyn.model import load_model
+
+    lrs = to_low_rank(solve_static(load_model(preset_path()), ste=False).system)
+    assert phase_paths(lrs, 54_000, 50_000, 30, 1e-5) == ("block", "block")  # the preset's 0.54 s
+    long_settle = 2_000_000
+    saving = estimated_seconds(lrs, long_settle, path="block") - estimated_seconds(
+        lrs, long_settle, path="state"
+    )
+    assert saving > KERNEL_LOAD_S
+    assert phase_paths(lrs, long_settle, 50_000, 30, 1e-5) == ("state", "block")

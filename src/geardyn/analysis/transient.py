@@ -29,6 +29,7 @@ from ..errors import ModelError
 from . import newmark as nm
 from .dataset import build_dataset, build_dataset_attributes, stat_variables
 from .newmark.contact import contact_code
+from .newmark.path import phase_paths
 from .recording import (
     LinearChannel,
     RecordingPlan,
@@ -254,8 +255,10 @@ def run_response(
         plan = recording_plan(model, system, grid, nodes, chans)  # the monitor's settle time
     total = plan.n_pre + plan.n_main
     if plan.n_pre and monitor is None:
+        settle_path, _ = phase_paths(lrs, plan.n_pre, plan.n_main, len(plan.rec), grid.dt_s, scheme)
         pre = nm.integrate(
             lrs,
+            path=settle_path,
             dt=grid.dt_s,
             n_steps=plan.n_pre,
             x0=x0,

@@ -239,13 +239,41 @@ def choose_path(
 
 
 def estimated_seconds(
-    system: LowRankSystem, n_steps: int, *, record_every: int | None = None, n_record_dofs: int = 0
+    system: LowRankSystem,
+    n_steps: int,
+    *,
+    record_every: int | None = None,
+    n_record_dofs: int = 0,
+    path: str | None = None,
 ) -> float:
-    """Estimated wall time [s] of ``n_steps`` steps on the path ``"auto"`` would take (one thread,
-    from the cost model above; within about 2x of the measured time on the DDS preset). Default no
-    records; ``record_every`` and ``n_record_dofs`` as in :func:`choose_path`."""
+    """Estimated wall time [s] of ``n_steps`` steps (one thread, from the cost model above; within
+    about 2x of the measured time on the DDS preset) on ``path`` (default the one ``"auto"`` would
+    take). Default no records; ``record_every`` and ``n_record_dofs`` as in :func:`choose_path`."""
     if n_steps <= 0:
         return 0.0
     every = n_steps if record_every is None else record_every
-    path, _ = choose_path(system, n_steps, record_every=every, n_record_dofs=n_record_dofs)
+    if path is None:
+        path, _ = choose_path(system, n_steps, record_every=every, n_record_dofs=n_record_dofs)
     return _times(_costs(system), n_steps, n_steps // every + 1, n_record_dofs)[path]
+
+
+#: Wall time [s] of a path's first call in a process (numba loads its compiled kernel from the
+#: cache: 0.3-0.6 s measured on this machine): what a run of two phases saves by keeping one path.
+KERNEL_LOAD_S = 0.5
+
+
+def phase_paths(
+    system: LowRankSystem, n_pre: int, n_main: int, n_record_dofs: int, dt: float, scheme=None  # noqa: ANN001
+) -> tuple[str, str]:
+    """The paths of a run's unrecorded settle (``n_pre`` steps) and of its main part (``n_main``
+    steps recorded every step): each ``auto``'s choice, except that the settle keeps the main
+    part's path unless another one saves more than :data:`KERNEL_LOAD_S` (loading a second kernel
+    costs that much in a fresh process)."""
+    main, _ = choose_path(
+        system, max(n_main, 1), record_every=1, n_record_dofs=n_record_dofs, dt=dt, scheme=scheme
+    )
+    if n_pre <= 0:
+        return main, main
+    pre, _ = choose_path(system, n_pre, record_every=n_pre, n_record_dofs=0, dt=dt, scheme=scheme)
+    saving = estimated_seconds(system, n_pre, path=main) - estimated_seconds(system, n_pre, path=pre)
+    return (pre if saving > KERNEL_LOAD_S else main), main
