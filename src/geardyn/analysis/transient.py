@@ -118,6 +118,25 @@ def _check_first(model, system, lrs, grid, nodes, chans, writer, memory_budget, 
     return plan
 
 
+def _settle(lrs, plan: RecordingPlan, dt: float, scheme, start, t0: float, progress, total: int):
+    """The unrecorded settle of ``plan.n_pre`` steps from ``start`` = (x0, v0) at ``t0`` (on the path
+    :func:`~.newmark.path.phase_paths` gives it); its final (x, v)."""
+    pre = nm.integrate(
+        lrs,
+        path=phase_paths(lrs, plan.n_pre, plan.n_main, len(plan.rec), dt, scheme)[0],
+        dt=dt,
+        n_steps=plan.n_pre,
+        x0=start[0],
+        v0=start[1],
+        scheme=scheme,
+        record_every=plan.n_pre,
+        record_dofs=[],
+        t0=t0,
+        progress=None if progress is None else (lambda done, _n: progress(done, total)),
+    )
+    return pre.final_state[0], pre.final_state[1]
+
+
 def _check_time(lrs, grid: TimeGrid, budget_s: float | None, plan: RecordingPlan) -> None:
     """Refuse, before any compute, a run whose integration is estimated over ``budget_s``: the
     settle without records, then the main run recorded at every step (each on the path ``auto``
@@ -255,21 +274,7 @@ def run_response(
         plan = recording_plan(model, system, grid, nodes, chans)  # the monitor's settle time
     total = plan.n_pre + plan.n_main
     if plan.n_pre and monitor is None:
-        settle_path, _ = phase_paths(lrs, plan.n_pre, plan.n_main, len(plan.rec), grid.dt_s, scheme)
-        pre = nm.integrate(
-            lrs,
-            path=settle_path,
-            dt=grid.dt_s,
-            n_steps=plan.n_pre,
-            x0=x0,
-            v0=v0,
-            scheme=scheme,
-            record_every=plan.n_pre,
-            record_dofs=[],
-            t0=start_time_s,
-            progress=None if progress is None else (lambda done, _n: progress(done, total)),
-        )
-        x0, v0 = pre.final_state[0], pre.final_state[1]
+        x0, v0 = _settle(lrs, plan, grid.dt_s, scheme, (x0, v0), start_time_s, progress, total)
     recorder = RunRecorder(model, system, lrs, plan, nodes, writer=writer)
     if writer is not None:
         writer.begin(build_dataset(model, system, recorder, plan, grid, scheme, 0.0, nodes))
