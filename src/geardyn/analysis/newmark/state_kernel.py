@@ -78,25 +78,6 @@ def _propagate(blocks, HT, Q, cF, zh, f, u):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def _lu_dominant(A, b, r):  # pragma: no cover - compiled
-    # b <- A^-1 b by Gaussian elimination without pivoting on the r x r matrix A (overwritten): stable for
-    # a row diagonally dominant A, which the caller has checked (growth factor <= 2; Golub & Van Loan
-    # 2013, Thm 3.4.3 on A^T).
-    for k in range(r):
-        inv = 1.0 / A[k, k]
-        for i in range(k + 1, r):
-            fik = A[i, k] * inv
-            for col in range(k + 1, r):
-                A[i, col] -= fik * A[k, col]
-            b[i] -= fik * b[k]
-    for k in range(r - 1, -1, -1):
-        acc = b[k]
-        for col in range(k + 1, r):
-            acc -= A[k, col] * b[col]
-        b[k] = acc / A[k, k]
-
-
-@njit(cache=True)
 def _tables_at(t, k_tab, k_freq, k_phase, e_tab, ed_tab, e_freq, e_phase, has_e, kk, ee, eed):  # pragma: no cover
     # kk = k(t), ee = e(t), eed = edot(t) (as `kernel._terms_at`), the error tables interpolated only
     # for the terms that have one (has_e[j] != 0; a bearing's is zero).
@@ -113,22 +94,16 @@ def _tables_at(t, k_tab, k_freq, k_phase, e_tab, ed_tab, e_freq, e_phase, has_e,
 
 
 @njit(cache=True)
-def _added_system(S, off, kref, kk, ee, eed, c, u, A, f):  # pragma: no cover - compiled
-    # A = I + diag(dk) S and f = dk u + k e + c edot, dk = k - kref, for (I + diag(dk) S) f' = f
-    # (the fallback of :func:`_jacobi`). Returns whether A is row diagonally dominant,
-    # |1 + dk S_jj| > |dk| off_j with ``off`` the off-diagonal row sums of |S|: then no pivoting is
-    # needed. A leaf (no calls).
+def _added_system(S, kref, kk, ee, eed, c, u, A, f):  # pragma: no cover - compiled
+    # A = I + diag(dk) S and f = dk u + k e + c edot, dk = k - kref, for (I + diag(dk) S) f' = f:
+    # the fallback of :func:`_jacobi`, solved by LU with partial pivoting. A leaf (no calls).
     r = f.shape[0]
-    dominant = True
     for j in range(r):
         dk = kk[j] - kref[j]
         for l in range(r):
             A[j, l] = dk * S[j, l]
         A[j, j] += 1.0
-        if not abs(A[j, j]) > abs(dk) * off[j]:
-            dominant = False
         f[j] = dk * u[j] + kk[j] * ee[j] + c[j] * eed[j]
-    return dominant
 
 
 @njit(cache=True, fastmath={"contract"}, error_model="numpy")
@@ -205,10 +180,8 @@ def _advance_state(
         _tables_at(t1, k_tab, k_freq, k_phase, e_tab, ed_tab, e_freq, e_phase, has_e, kk, ee, eed)
         _propagate(blocks, HT, Q, cF, zh, f, u)
         if not _jacobi(S_offT, s_diag, off, kref, kk, ee, eed, c, u, work, f):
-            if _added_system(S, off, kref, kk, ee, eed, c, u, A, f):
-                _lu_dominant(A, f, r)
-            else:
-                _lu_solve(A, f, r)
+            _added_system(S, kref, kk, ee, eed, c, u, A, f)
+            _lu_solve(A, f, r)
         if s + 1 == next_record:
             next_record += rec_every
             _record_state((s + 1) // rec_every - rec_base, zh, f, kk, ee, eed, rec_z, rec_f, rec_t)

@@ -18,7 +18,7 @@ from numba import njit, prange
 from .kernel import _lu_solve
 from .lanes_ops import _gather
 from .lanes_tuples import _FAST, _ZERO8, LANES, _fma8, _lerp8, _load8, _pos8, _put
-from .state_kernel import _added_system, _lu_dominant
+from .state_kernel import _added_system
 
 #: 2^-53, the unit roundoff of a double: the Jacobi sweeps stop when the error bound is below it.
 _EPS = 1.1102230246251565e-16
@@ -209,7 +209,7 @@ def _jacobi_lanes(S_offT, s_diag, off, kref, kk, ee, eed, cl, u, work, f):  # pr
 
 
 @njit(cache=True)
-def _direct_lanes(S, off, kref, kk, ee, eed, cl, u, A, scratch, f):  # pragma: no cover - compiled
+def _direct_lanes(S, kref, kk, ee, eed, cl, u, A, scratch, f):  # pragma: no cover - compiled
     # The direct solve of :func:`.state_kernel._advance_state`, lane by lane (scratch (5, r)).
     r = f.shape[0]
     k1, e1, ed1, c1, u1 = scratch[0], scratch[1], scratch[2], scratch[3], scratch[4]
@@ -217,10 +217,8 @@ def _direct_lanes(S, off, kref, kk, ee, eed, cl, u, A, scratch, f):  # pragma: n
     for l in range(LANES):
         for j in range(r):
             k1[j], e1[j], ed1[j], c1[j], u1[j] = kk[j, l], ee[j, l], eed[j, l], cl[j, l], u[j, l]
-        if _added_system(S, off, kref, k1, e1, ed1, c1, u1, A, f1):
-            _lu_dominant(A, f1, r)
-        else:
-            _lu_solve(A, f1, r)
+        _added_system(S, kref, k1, e1, ed1, c1, u1, A, f1)
+        _lu_solve(A, f1, r)
         for j in range(r):
             f[j, l] = f1[j]
 
@@ -280,7 +278,7 @@ def _advance_state_group(
         _minus_hf_lanes(HT, f, zh, m2)
         _project_lanes(Q, zh, u, m2)
         if not _jacobi_lanes(S_offT, s_diag, off, kref, kk, ee, eed, cl, u, work, f):
-            _direct_lanes(S, off, kref, kk, ee, eed, cl, u, A, scratch, f)
+            _direct_lanes(S, kref, kk, ee, eed, cl, u, A, scratch, f)
         if s + 1 == next_record:
             next_record += rec_every
             _record_state_lanes(c0, (s + 1) // rec_every - rec_base, zh, f, kk, ee, eed, rec)
