@@ -274,6 +274,10 @@ def phase_paths(
     )
     if n_pre <= 0:
         return main, main
-    pre, _ = choose_path(system, n_pre, record_every=n_pre, n_record_dofs=0, dt=dt, scheme=scheme)
+    pre, _ = choose_path(system, n_pre, record_every=n_pre, n_record_dofs=0)  # estimates only
     saving = estimated_seconds(system, n_pre, path=main) - estimated_seconds(system, n_pre, path=pre)
-    return (pre if saving > KERNEL_LOAD_S else main), main
+    if pre == main or saving <= KERNEL_LOAD_S:
+        return main, main
+    # only now the state basis is checked (computed, and cached for the run), if the settle wants it
+    pre, _ = choose_path(system, n_pre, record_every=n_pre, n_record_dofs=0, dt=dt, scheme=scheme)
+    return pre, main
